@@ -50,6 +50,9 @@ GLOVE_PARK = np.array([0.27, 0.17, 0.12])
 @dataclass
 class EnvConfig:
     control_hz: float = 10.0
+    # The neck loop runs faster than the arms' control rate, as a servo loop would; at 10 Hz the
+    # red region slips over 2 cells off centre while the block falls (K) or is set down (U).
+    neck_hz: float = 50.0
     obs_noise: float = 0.0
     act_noise: float = 0.0
     seed: int = 0
@@ -90,8 +93,11 @@ class Hoap3Env:
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.substeps = int(round(1.0 / (self.cfg.control_hz * m.opt.timestep)))
-        if self.substeps < 1:
-            raise ValueError(f"control_hz={self.cfg.control_hz} is faster than the physics")
+        self.neck_every = int(round(1.0 / (self.cfg.neck_hz * m.opt.timestep)))
+        if self.substeps < 1 or self.neck_every < 1 or self.substeps % self.neck_every:
+            raise ValueError(f"control_hz={self.cfg.control_hz} and neck_hz={self.cfg.neck_hz} "
+                             f"must divide the physics rate {1 / m.opt.timestep:g} Hz, the neck "
+                             "rate being a multiple of the control rate")
         self.retina = RayRetina(self.scene)
         self.neck = NeckPID(self.cfg.neck, float(m.cam_fovy[self.retina.cam]), self.retina.width,
                             self.retina.height, self.scene.neck_range)
@@ -136,8 +142,8 @@ class Hoap3Env:
         mujoco.mj_forward(m, d)
         # Let the block come to rest on the bench and the neck find it before step 0.
         self.neck.reset(d.qpos[self.scene.neck_qpos])
-        for _ in range(5):
-            self._physics(self.substeps // 2)
+        for _ in range(25):
+            self._physics(self.neck_every)
             self._track()
         return self.observe()
 
@@ -166,9 +172,10 @@ class Hoap3Env:
         if self.mode == "other" and glove_target is not None:
             d.mocap_pos[self._mocap] = glove_target
         self._set_glove_grip(glove_grip and self.mode == "other")
-        self._physics(self.substeps)
+        for _ in range(self.substeps // self.neck_every):
+            self._physics(self.neck_every)
+            self._track()
         self._update_grasp()
-        self._track()
         return self.observe()
 
     def step_scaled(self, p_target: np.ndarray) -> Observation:
@@ -234,7 +241,9 @@ class Hoap3Env:
         P = scale(d.qpos[sc.arm_qpos], sc.arm_range)
         Vd = scale(d.qpos[sc.neck_qpos], sc.neck_range)
         if self.cfg.obs_noise > 0:
-            P = np.clip(P + self.rng.normal(0, self.cfg.obs_noise, P.shape), 0, 1)
-            Vd = np.clip(Vd + self.rng.normal(0, self.cfg.obs_noise, Vd.shape), 0, 1)
+            P = P + self.rng.normal(0, self.cfg.obs_noise, P.shape)
+            Vd = Vd + self.rng.normal(0, self.cfg.obs_noise, Vd.shape)
+        # Soft joint limits let a joint pass its range by a hair; encoders report the range.
+        P, Vd = np.clip(P, 0, 1), np.clip(Vd, 0, 1)
         return Observation(P=P, Vd=Vd, Vv=CLASS_VALUES[self._classes].ravel(),
                            block=self.block_pose(), classes=self._classes.copy(), t=float(d.time))

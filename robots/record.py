@@ -1,0 +1,103 @@
+"""Record the teaching sequences into `data/demos/` (DESIGN Sec 4).
+
+    python -m robots.record                # the 24 shipped sequences into data/demos/
+    python -m robots.record --out /tmp/d   # elsewhere
+
+The set is Arie et al. (2011) Sec 3.1's: the robot's own RK, RL, UK, UL at object offsets -2, 0,
++2 cm, and the demonstrator's at views 0, +15, -15 deg (RL is recorded in self mode too, as the
+reference for judging imitation; training leaves it out). Recording is deterministic (same files,
+byte for byte) and all-or-nothing (see `robots.demos.write_demos`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from robots.demos import SCHEMA_VERSION, npz_bytes, write_demos
+from robots.model import mjcf_sha256
+from robots.outcome import ACTIONS, judge
+from robots.teacher import Teacher
+
+OFFSETS_CM = (-2.0, 0.0, 2.0)
+VIEWS_DEG = (0.0, 15.0, -15.0)
+DEFAULT_OUT = Path(__file__).resolve().parent.parent / "data" / "demos"
+
+
+def sequence_plan() -> list[tuple[str, str, float, float]]:
+    """(action, mode, offset_cm, view_deg) of every shipped sequence, in file order."""
+    plan = [(a, "self", o, 0.0) for a in ACTIONS for o in OFFSETS_CM]
+    plan += [(a, "other", 0.0, v) for a in ACTIONS for v in VIEWS_DEG]
+    return plan
+
+
+def file_name(action: str, mode: str, offset_cm: float, view_deg: float) -> str:
+    if mode == "self":
+        return f"self_{action}_offset{offset_cm:+.0f}cm.npz"
+    return f"other_{action}_view{view_deg:+.0f}deg.npz"
+
+
+def record(out: Path | str = DEFAULT_OUT, on_sequence: Callable[[int, dict], None] | None = None,
+           verbose: bool = True) -> dict:
+    """Record every sequence of `sequence_plan` and write them to `out`; returns the index.
+
+    `on_sequence(i, entry)` is called after each sequence is recorded (before anything is
+    written); an exception raised there aborts the recording and leaves `out` untouched.
+    """
+    teacher = Teacher()
+    files, entries = {}, []
+    t0 = time.perf_counter()
+    for i, (action, mode, off, view) in enumerate(sequence_plan()):
+        ep = teacher.run(action, mode=mode, offset_cm=off, view_deg=view)
+        arrays = ep.arrays()
+        outcome = judge(arrays["block"])
+        name = file_name(action, mode, off, view)
+        files[name] = npz_bytes(arrays)
+        entry = {
+            "file": name, "action": action, "mode": mode, "offset_cm": off, "view_deg": view,
+            "steps": int(len(arrays["P"])), "outcome_ok": outcome.ok(action),
+            "outcome": outcome.label, "sha256": hashlib.sha256(files[name]).hexdigest(),
+        }
+        entries.append(entry)
+        if verbose:
+            print(f"[{i + 1:2d}/24] {name:32s} {entry['steps']:3d} steps  outcome "
+                  f"{outcome.label} {'ok' if entry['outcome_ok'] else 'FAILED'}", flush=True)
+        if on_sequence is not None:
+            on_sequence(i, entry)
+    env = teacher.env
+    index = {
+        "schema_version": SCHEMA_VERSION,
+        "mjcf_sha256": mjcf_sha256(),
+        "control_hz": env.cfg.control_hz,
+        "nq": int(env.model.nq),
+        "arrays": {"P": "arm joints scaled to [0,1] by range (r pitch, roll, yaw, elbow; l ...)",
+                   "Vd": "neck pan, tilt scaled to [0,1]",
+                   "Vv": "16x12 retina row-major; 0 other, .375 green, .625 blue, .875 red",
+                   "block": "block position (m) and quaternion w,x,y,z",
+                   "qpos": "full MuJoCo qpos", "target": "arm position targets, scaled",
+                   "labels": "per-step primitive: H home, R, U, K, L (evaluation only)"},
+        "sequences": entries,
+    }
+    write_demos(out, index, files)
+    if verbose:
+        ok = sum(e["outcome_ok"] for e in entries)
+        print(f"wrote {len(entries)} sequences to {out} in {time.perf_counter() - t0:.1f} s; "
+              f"{ok}/{len(entries)} outcomes ok")
+    return index
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
+    ap.add_argument("--quiet", action="store_true")
+    args = ap.parse_args(argv)
+    index = record(args.out, verbose=not args.quiet)
+    return 0 if all(e["outcome_ok"] for e in index["sequences"]) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
