@@ -1,0 +1,147 @@
+"""The shipped demonstrations, their loader's validation and the recorder's guarantees."""
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robots.demos import DemoError, load_demos, npz_bytes
+from robots.model import mjcf_sha256
+from robots.record import record, sequence_plan
+
+DEMOS = Path(__file__).resolve().parent.parent / "data" / "demos"
+
+
+def test_shipped_index():
+    index = json.loads((DEMOS / "index.json").read_text())
+    assert index["schema_version"] == 1
+    assert index["mjcf_sha256"] == mjcf_sha256(), "MJCF changed: re-record (python -m robots.record)"
+    seqs = index["sequences"]
+    assert len(seqs) == 24
+    assert all(s["outcome_ok"] for s in seqs)
+    assert {(s["mode"], s["action"]) for s in seqs} == {
+        (m, a) for m in ("self", "other") for a in ("RK", "RL", "UK", "UL")}
+    assert sorted({s["offset_cm"] for s in seqs if s["mode"] == "self"}) == [-2, 0, 2]
+    assert sorted({s["view_deg"] for s in seqs if s["mode"] == "other"}) == [-15, 0, 15]
+    demos = load_demos(DEMOS)
+    assert all(d.steps == s["steps"] for d, s in zip(demos, seqs, strict=True))
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rec") / "demos"
+    record(out, verbose=False)
+    return out
+
+
+def test_recording_is_deterministic_and_matches_shipped(recorded, tmp_path):
+    again = tmp_path / "again"
+    record(again, verbose=False)
+    for a, b in [(recorded, again), (recorded, DEMOS)]:
+        for d1, d2 in zip(load_demos(a), load_demos(b), strict=True):
+            for k in d1.arrays:
+                np.testing.assert_array_equal(d1.arrays[k], d2.arrays[k], err_msg=d1.file)
+    assert (recorded / "index.json").read_text() == (again / "index.json").read_text()
+
+
+def test_interrupted_recording_leaves_previous_data(recorded, tmp_path):
+    out = tmp_path / "demos"
+    shutil.copytree(recorded, out)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def stop(i, entry):
+        if i == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        record(out, on_sequence=stop, verbose=False)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["demos"]  # no temporary leftovers
+
+
+def _damage(root: Path, name: str, edit) -> None:
+    path = root / name
+    with np.load(path, allow_pickle=False) as z:
+        arrays = {k: z[k] for k in z.files}
+    edit(arrays)
+    path.write_bytes(npz_bytes(arrays))
+    index = json.loads((root / "index.json").read_text())
+    for e in index["sequences"]:
+        if e["file"] == name:
+            e.pop("sha256")  # a hand-edited file without a hash: the checks must still catch it
+    (root / "index.json").write_text(json.dumps(index))
+
+
+FILE = "self_RK_offset+0cm.npz"
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda a: a.pop("Vv"), "missing array 'Vv'"),
+    (lambda a: a.update(P=a["P"][:, :7]), "'P' has shape"),
+    (lambda a: a["Vd"].__setitem__((3, 1), np.nan), "'Vd' has NaN"),
+    (lambda a: a.update(P=a["P"] * 2), "'P' outside [0, 1]"),
+    (lambda a: a.update(Vv=a["Vv"] + 0.01), "'Vv' holds values"),
+    (lambda a: a["labels"].__setitem__(4, "Z"), "unknown primitive labels"),
+    (lambda a: a.update(block=a["block"][:-1]), "'block' has 120 steps"),
+])
+def test_malformed_file_gets_one_clear_error(recorded, tmp_path, edit, message):
+    root = tmp_path / "demos"
+    shutil.copytree(recorded, root)
+    _damage(root, FILE, edit)
+    with pytest.raises(DemoError) as err:
+        load_demos(root)
+    assert len(err.value.problems) == 1
+    assert FILE in str(err.value) and message in str(err.value)
+
+
+def _index_edit(root: Path, edit) -> None:
+    index = json.loads((root / "index.json").read_text())
+    edit(index)
+    (root / "index.json").write_text(json.dumps(index))
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda i: i.update(schema_version=99), "schema_version is 99"),
+    (lambda i: i["sequences"][1].update(action="RX"), "unknown action 'RX'"),
+    (lambda i: i["sequences"][1].update(mode="both"), "unknown mode 'both'"),
+    (lambda i: i["sequences"][1].pop("steps"), "missing key 'steps'"),
+])
+def test_malformed_index_gets_one_clear_error(recorded, tmp_path, edit, message):
+    root = tmp_path / "demos"
+    shutil.copytree(recorded, root)
+    _index_edit(root, edit)
+    with pytest.raises(DemoError, match=message) as err:
+        load_demos(root)
+    assert len(err.value.problems) == 1
+
+
+def test_corrupt_or_truncated_file(recorded, tmp_path):
+    root = tmp_path / "demos"
+    shutil.copytree(recorded, root)
+    data = (root / FILE).read_bytes()
+    (root / FILE).write_bytes(data[: len(data) // 2])
+    with pytest.raises(DemoError, match="do not match the sha256"):
+        load_demos(root)
+    _index_edit(root, lambda i: [e.pop("sha256") for e in i["sequences"]])
+    with pytest.raises(DemoError, match="cannot be read as .npz"):
+        load_demos(root)
+    (root / "index.json").write_text("{not json")
+    with pytest.raises(DemoError, match="not valid JSON"):
+        load_demos(root)
+
+
+def test_several_problems_are_reported_together(recorded, tmp_path):
+    root = tmp_path / "demos"
+    shutil.copytree(recorded, root)
+    _damage(root, FILE, lambda a: a.pop("Vv"))
+    _index_edit(root, lambda i: i["sequences"][5].update(action="??"))
+    with pytest.raises(DemoError) as err:
+        load_demos(root)
+    assert len(err.value.problems) == 2
+
+
+def test_plan_is_the_papers():
+    plan = sequence_plan()
+    assert len(plan) == 24 and len(set(plan)) == 24
