@@ -127,9 +127,7 @@ def _read_index(root: Path) -> tuple[dict | None, list[str]]:
 def check_arrays(where: str, arrays: dict[str, np.ndarray], nq: int | None = None) -> list[str]:
     """Every problem with one sequence's arrays (shapes, lengths, ranges, labels, NaN)."""
     problems = []
-    for name, shape in ARRAY_SHAPES.items():
-        if name not in arrays:
-            problems.append(f"{where}: missing array '{name}'")
+    problems += [f"{where}: missing array '{n}'" for n in ARRAY_SHAPES if n not in arrays]
     T = len(arrays["P"]) if "P" in arrays and arrays["P"].ndim >= 1 else None
     for name, arr in arrays.items():
         if name not in ARRAY_SHAPES:

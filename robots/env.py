@@ -31,7 +31,14 @@ import mujoco
 import numpy as np
 
 from robots.model import (
-    BLOCK_BODY, BLOCK_GEOM, CLASS_VALUES, GLOVE_GEOM, HAND_GEOMS, SCENE_XML, SceneModel, scale,
+    BLOCK_BODY,
+    BLOCK_GEOM,
+    CLASS_VALUES,
+    GLOVE_GEOM,
+    HAND_GEOMS,
+    SCENE_XML,
+    SceneModel,
+    scale,
     unscale,
 )
 from robots.neck import NeckPID, NeckPIDConfig
@@ -148,7 +155,7 @@ class Hoap3Env:
         return self.observe()
 
     def glove_world(self, p_demo: np.ndarray) -> np.ndarray:
-        """A point given in the demonstrator's frame (its base on the bench), in world coordinates."""
+        """A point in the demonstrator's frame (its base on the bench) in world coordinates."""
         c, s = np.cos(np.deg2rad(self.view_deg)), np.sin(np.deg2rad(self.view_deg))
         x, y, z = p_demo
         return self._demo_base_pos + np.array([c * x - s * y, s * x + c * y, z])

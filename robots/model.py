@@ -57,7 +57,7 @@ class SceneModel:
     model: mujoco.MjModel
 
     @classmethod
-    def load(cls, path: Path | str = SCENE_XML) -> "SceneModel":
+    def load(cls, path: Path | str = SCENE_XML) -> SceneModel:
         return cls(mujoco.MjModel.from_xml_path(str(path)))
 
     def _jid(self, name: str) -> int:

@@ -71,7 +71,7 @@ class RayRetina:
 
 
 def red_centroid(classes: np.ndarray) -> np.ndarray | None:
-    """(col, row) centroid of the red cells, in cell units from the top-left corner; None if none."""
+    """(col, row) centroid of the red cells in cell units from the top left; None if none."""
     rows, cols = np.nonzero(classes == 3)
     if rows.size == 0:
         return None

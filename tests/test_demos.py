@@ -17,7 +17,7 @@ DEMOS = Path(__file__).resolve().parent.parent / "data" / "demos"
 def test_shipped_index():
     index = json.loads((DEMOS / "index.json").read_text())
     assert index["schema_version"] == 1
-    assert index["mjcf_sha256"] == mjcf_sha256(), "MJCF changed: re-record (python -m robots.record)"
+    assert index["mjcf_sha256"] == mjcf_sha256(), "MJCF changed: python -m robots.record"
     seqs = index["sequences"]
     assert len(seqs) == 24
     assert all(s["outcome_ok"] for s in seqs)
