@@ -15,8 +15,9 @@ Modes: in `self` mode the robot acts and the demonstrator's glove is parked at i
 `glove_target` (a world point) through a mocap-driven `connect` equality.
 
 Grasps (documented simplification of the paper's hands): the block is welded to the robot's left
-hand while *both* hands touch it (within `touch_mm`) and released when either hand leaves it
-(beyond `release_mm`); the weld keeps the relative pose at the moment it switched on. The
+hand while *both* hands touch it (checked at the neck rate, within `touch_mm`) and released at
+the physics step in which either hand leaves it (beyond `release_mm`); the weld keeps the
+relative pose at the moment it switched on. The
 demonstrator's one-handed grasp is switched by its script (`glove_grip=True`).
 
 Noise (off by default): Gaussian sensor noise on P and Vd (scaled units) and actuator noise on
@@ -64,7 +65,7 @@ class EnvConfig:
     act_noise: float = 0.0
     seed: int = 0
     touch_mm: float = 2.0
-    release_mm: float = 6.0
+    release_mm: float = 5.0
     neck: NeckPIDConfig = field(default_factory=NeckPIDConfig)
 
 
@@ -182,7 +183,7 @@ class Hoap3Env:
         for _ in range(self.substeps // self.neck_every):
             self._physics(self.neck_every)
             self._track()
-        self._update_grasp()
+            self._update_grasp()
         return self.observe()
 
     def step_scaled(self, p_target: np.ndarray) -> Observation:
@@ -190,8 +191,13 @@ class Hoap3Env:
         return self.step(unscale(np.clip(p_target, 0, 1), self.scene.arm_range))
 
     def _physics(self, n: int) -> None:
+        m, d, g = self.model, self.data, self._grasp
         for _ in range(n):
-            mujoco.mj_step(self.model, self.data)
+            mujoco.mj_step(m, d)
+            # Release the two-handed weld the moment a hand leaves the block, so the hand the
+            # block is welded to cannot drag it away when it opens first.
+            if d.eq_active[g] and self.hand_block_distances().max() > self.cfg.release_mm / 1000:
+                d.eq_active[g] = 0
 
     def _track(self) -> None:
         self._classes = self.retina.classes(self.data)
@@ -206,11 +212,8 @@ class Hoap3Env:
 
     def _update_grasp(self) -> None:
         d = self.data
-        dist = self.hand_block_distances()
-        if d.eq_active[self._grasp]:
-            if dist.max() > self.cfg.release_mm / 1000:
-                d.eq_active[self._grasp] = 0
-        elif self.mode == "self" and dist.max() < self.cfg.touch_mm / 1000:
+        if (self.mode == "self" and not d.eq_active[self._grasp]
+                and self.hand_block_distances().max() < self.cfg.touch_mm / 1000):
             self._weld_here(self._grasp)
 
     def _set_glove_grip(self, grip: bool) -> None:

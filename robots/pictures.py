@@ -22,8 +22,8 @@ DEFAULT_OUT = Path(__file__).resolve().parent.parent / "docs" / "img"
 
 
 def retina_rgb(Vv: np.ndarray) -> np.ndarray:
-    """A (12, 16, 3) picture of one retina vector (values 0, .375, .625, .875)."""
-    cls = np.searchsorted([0.1, 0.5, 0.7], np.asarray(Vv).reshape(12, 16))
+    """A (12, 16, 3) picture of one retina vector (values near 0, .375, .625, .875)."""
+    cls = np.searchsorted([0.1875, 0.5, 0.75], np.asarray(Vv).reshape(12, 16))  # midpoints
     return CLASS_RGB[cls]
 
 

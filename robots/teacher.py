@@ -41,8 +41,9 @@ class TeacherConfig:
     right_m: float = 0.025     # R carries the block this far to the right
     min_y: float = -0.03       # ... but not beyond here: the left hand must still reach it for K
     lift_m: float = 0.05       # U lifts by this much
+    carry_lift_m: float = 0.02  # R and L carry the block this high above the bench
     left_y: float = 0.065      # L carries the block here (the outcome's left region is >= 0.05)
-    squeeze_m: float = 0.005   # hands aim this far inside the block's faces
+    squeeze_m: float = 0.01    # hands aim this far inside the block's faces (margin for imagery)
     grasp_dz: float = -0.01    # hands close this far above the block's centre (lower reaches more)
     open_m: float = 0.03       # gap between a hand and a face before closing / after opening
     push_h: float = 0.07       # K pushes this high above the bench (tips above ~h_w / mu)
@@ -104,7 +105,7 @@ def _grasp_carry(cfg: TeacherConfig, p: str, b: np.ndarray, dest: np.ndarray) ->
     y_in = HALF_W + HAND_R - cfg.squeeze_m
     y_out = HALF_W + HAND_R + cfg.open_m
     side = np.array([0.0, 1.0, 0.0])
-    up = np.array([0.0, 0.0, 0.01 if p != "U" else cfg.lift_m])
+    up = np.array([0.0, 0.0, cfg.carry_lift_m if p != "U" else cfg.lift_m])
     segs = [
         Segment(p, 12, right=b - y_out * side, left=b + y_out * side),
         Segment(p, 6, right=b - y_in * side, left=b + y_in * side),

@@ -1,0 +1,26 @@
+# python train.py: TPMs + MTRNN on the shipped HOAP-3 demonstrations (Arie et al. 2011 Sec 3.2.1)
+defaults:
+  - train_schema
+  - data: hoap3
+  - tpm: paper_sizes
+  - model: mtrnn
+  - optim: adam
+  - _self_
+
+name: train
+seed: 0
+resume: false
+
+loop:
+  epochs: 1500
+  open_ratio: 0.7
+  target_mse: 0.000733
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${name}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}_${name}
+    subdir: ${hydra.job.num}
+  job:
+    chdir: false

@@ -1,0 +1,203 @@
+"""The training run behind `train.py`: structured config, run directory, logs, checkpoints.
+
+Hydra composes `conf/train.yaml` with these dataclasses as its schema, so a misspelt key or a
+value of the wrong type fails before anything runs. `run(cfg, run_dir)` is plain Python.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from mtrnn.brain import Brain, TPMConfig
+from mtrnn.checkpoint import CheckpointError
+from mtrnn.data import MODALITIES, make_batch
+from mtrnn.model import MTRNNConfig
+from mtrnn.trainer import (
+    LoopConfig,
+    OptimConfig,
+    build,
+    final_mse,
+    optimizer_tensors,
+    train_loop,
+)
+from robots.demos import load_demos
+
+
+@dataclass
+class DataConfig:
+    root: str = "data/demos"
+    actions: list[str] = field(default_factory=lambda: ["RK", "UK", "UL"])
+    modes: list[str] = field(default_factory=lambda: ["self", "other"])
+
+
+@dataclass
+class EvalConfig:
+    is_map_n: int = 21
+    execute: bool = True
+    offsets: list[float] = field(default_factory=lambda: [-2.0, -1.0, 0.0, 1.0, 2.0])
+    trials: int = 3
+    noise: float = 0.005
+
+
+@dataclass
+class TrainApp:
+    name: str = "train"
+    seed: int = 0
+    resume: bool = False
+    resume_dir: str | None = None   # default for resume=true: outputs/latest
+    dtype: str = "float32"
+    data: DataConfig = field(default_factory=DataConfig)
+    tpm: TPMConfig = field(default_factory=TPMConfig)
+    model: MTRNNConfig = field(default_factory=MTRNNConfig)
+    optim: OptimConfig = field(default_factory=OptimConfig)
+    loop: LoopConfig = field(default_factory=LoopConfig)
+    eval: EvalConfig = field(default_factory=EvalConfig)
+
+
+def validate(cfg: TrainApp) -> list[str]:
+    problems = list(cfg.model.validate())
+    if cfg.optim.name not in ("adam", "sgd"):
+        problems.append(f"optim.name must be adam or sgd, got {cfg.optim.name!r}")
+    if cfg.optim.lr <= 0:
+        problems.append(f"optim.lr must be > 0, got {cfg.optim.lr}")
+    if not 0 <= cfg.loop.open_ratio <= 1:
+        problems.append(f"loop.open_ratio must be in [0, 1], got {cfg.loop.open_ratio}")
+    if cfg.loop.epochs < 1:
+        problems.append(f"loop.epochs must be >= 1, got {cfg.loop.epochs}")
+    bad = [a for a in cfg.data.actions if a not in ("RK", "RL", "UK", "UL")]
+    if bad:
+        problems.append(f"data.actions has unknown actions {bad}; known: RK, RL, UK, UL")
+    if cfg.dtype not in ("float32", "float64"):
+        problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
+    return problems
+
+
+def point_latest(outputs: Path, run_dir: Path) -> None:
+    """outputs/latest -> run_dir, replaced atomically."""
+    link = outputs / "latest"
+    tmp = outputs / f".latest-{os.getpid()}"
+    if tmp.is_symlink() or tmp.exists():
+        tmp.unlink()
+    tmp.symlink_to(os.path.relpath(run_dir, outputs))
+    os.replace(tmp, link)
+
+
+def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) -> dict:
+    problems = validate(cfg)
+    if problems:
+        raise ValueError("; ".join(problems))
+    run_dir = Path(run_dir)
+    torch.manual_seed(cfg.seed)
+    dtype = getattr(torch, cfg.dtype)
+    demos = load_demos(cfg.data.root, actions=tuple(cfg.data.actions),
+                       modes=tuple(cfg.data.modes))
+    ckpt = run_dir / "checkpoint"
+    resume_tensors, resume_meta = None, None
+    if cfg.resume:
+        src = Path(cfg.resume_dir) if cfg.resume_dir else (outputs or run_dir.parent) / "latest"
+        brain, resume_tensors, resume_meta = Brain.load(src.resolve() / "checkpoint",
+                                                        expect=cfg.model)
+        run_dir = src.resolve()
+        ckpt = run_dir / "checkpoint"
+        batch = make_batch(demos, brain.maps, brain.actions)  # codes from the saved maps
+        log(f"resuming {run_dir} at epoch {resume_meta['epoch'] + 1}")
+    else:
+        t_tpm = time.perf_counter()
+        brain, batch = build(demos, cfg.tpm, cfg.model, dtype)
+        log(f"TPMs trained in {time.perf_counter() - t_tpm:.1f} s; {len(demos)} sequences, "
+            f"actions {brain.actions}")
+    from torch.utils.tensorboard import SummaryWriter
+
+    writer = SummaryWriter(str(run_dir / "tb"))
+
+    def on_log(epoch, d):
+        writer.add_scalar("train/loss", d["loss"], epoch)
+        writer.add_scalar("train/mse", d["mse"], epoch)
+
+    def on_checkpoint(epoch, opt, history):
+        brain.save(ckpt, optimizer_tensors(opt, [n for n, _ in _named(brain)]),
+                   {"epoch": epoch, "history": history, "config": asdict(cfg)})
+
+    start = 0
+    opt_t, history = None, None
+    if resume_meta is not None:
+        start = resume_meta["epoch"] + 1
+        opt_t = {k: v for k, v in resume_tensors.items() if k.startswith("optim.")}
+        history = resume_meta["history"]
+    history = train_loop(brain, batch, cfg.optim, cfg.loop, start, opt_t, history,
+                         on_log, on_checkpoint)
+    mse, by_mod = final_mse(brain, batch)
+    log(f"trained {cfg.loop.epochs} epochs in {history['wall_s']:.1f} s: MSE {mse:.6f} "
+        f"(paper 0.000733; first reached at epoch {history['epoch_at_target']})")
+    summary = {
+        "mse": mse, "mse_by_modality": by_mod, "epochs": cfg.loop.epochs,
+        "wall_s": history["wall_s"], "epoch_at_target": history["epoch_at_target"],
+        "wall_s_at_target": history.get("wall_s_at_target"),
+        "target_mse": cfg.loop.target_mse,
+        "is": {a: brain.is_of(a).tolist() for a in brain.actions},
+        "tpm": {k: {"quantisation_error": brain.maps[k].quantisation_error(x),
+                    "topographic_error": brain.maps[k].topographic_error(x)}
+                for k, x in _tpm_data(demos).items()},
+    }
+    summary.update(evaluate(brain, demos, cfg.eval, writer, log))
+    writer.add_hparams({"lr": cfg.optim.lr, "optim": cfg.optim.name, "epochs": cfg.loop.epochs,
+                        "open_ratio": cfg.loop.open_ratio, "seed": cfg.seed},
+                       {"hparam/mse": mse, "hparam/is_map_x": summary["is_map"]["share"]["X"]},
+                       run_name=".")
+    writer.close()
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    if outputs is not None:
+        point_latest(outputs, run_dir)
+    return summary
+
+
+def _named(brain: Brain):
+    m = brain.model
+    return [(n, p) for n, p in m.named_parameters() if n != "IS"] + [("IS", m.IS)]
+
+
+def _tpm_data(demos) -> dict:
+    return {k: torch.as_tensor(np.concatenate([getattr(d, k) for d in demos
+                                               if not (k == "P" and d.mode == "other")]))
+            for k in MODALITIES}
+
+
+def evaluate(brain: Brain, demos, ev: EvalConfig, writer, log=print) -> dict:
+    from mtrnn.execute import format_table, success_table
+    from mtrnn.figures import retina_strip, time_courses
+    from mtrnn.ismap import figure, is_map
+
+    out = {}
+    m = is_map(brain, ev.is_map_n)
+    out["is_map"] = {"n": m["n"], "share": m["share"]}
+    log("IS map shares: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in m["share"].items()))
+    writer.add_figure("is_map", figure(m), 0)
+    writer.add_figure("time_courses", time_courses(brain, demos), 0)
+    labels = {}
+    for a in brain.actions:
+        img = brain.imagine(brain.is_of(a)[None], steps=brain.lengths[a])
+        labels[a] = brain.classifier(img["P"][0])
+        own = [d for d in demos if d.action == a and d.mode == "self" and d.offset_cm == 0]
+        if own:
+            writer.add_image(f"retina/{a}_imagined_top_real_bottom",
+                             retina_strip(img["Vv"][0], own[0].Vv), 0)
+    out["imagery_labels"] = labels
+    log("closed-loop imagery from each learned IS: "
+        + ", ".join(f"{a} -> {lab}" for a, lab in labels.items()))
+    emb = torch.stack([brain.is_of(d.action) for d in demos]).float()
+    writer.add_embedding(emb, metadata=[f"{d.action} {d.mode}" for d in demos], tag="IS")
+    if ev.execute:
+        table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise)
+        out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}
+        log("executed in the simulator (seeded noise):\n" + format_table(table))
+    return out
+
+
+__all__ = ["TrainApp", "run", "CheckpointError"]

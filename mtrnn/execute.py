@@ -1,0 +1,71 @@
+"""Acting in the simulator with a trained MTRNN (Arie et al. 2011 Sec 2.2.1, sensory-guided mode).
+
+Each control step the robot's real P, Vd, Vv are encoded by the TPMs and fed to the network in
+self mode; the decoded prediction P_hat(t+1) (Eq 2) becomes the arm's next position target. The
+outcome is judged from the block's pose by the world's own check (`robots.outcome.judge`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from mtrnn.brain import Brain
+from robots.env import EnvConfig, Hoap3Env
+from robots.outcome import Outcome, judge
+
+
+@dataclass
+class Execution:
+    outcome: Outcome
+    P: np.ndarray
+    P_hat: np.ndarray
+    block: np.ndarray
+    Vv: np.ndarray
+
+
+@torch.no_grad()
+def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: float = 0.0,
+            steps: int = 150, seed: int | None = None) -> Execution:
+    obs = env.reset(offset_cm=offset_cm, mode="self", seed=seed)
+    dt = brain.dtype
+    state = brain.model.init_state(torch.as_tensor(is_value, dtype=dt).reshape(1, -1),
+                                   torch.ones(1, dtype=dt))
+    P, P_hat, block, Vv = [obs.P], [obs.P], [obs.block], [obs.Vv]
+    for _ in range(steps - 1):
+        x = brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None])
+        state, y = brain.model.step(state, x)
+        p_hat = brain.decode(y)["P"][0]
+        obs = env.step_scaled(p_hat)
+        P.append(obs.P)
+        P_hat.append(p_hat)
+        block.append(obs.block)
+        Vv.append(obs.Vv)
+    block = np.asarray(block)
+    return Execution(judge(block), np.asarray(P), np.asarray(P_hat), block, np.asarray(Vv))
+
+
+def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
+                  noise: float = 0.01, seed: int = 0) -> dict[str, dict]:
+    """Execute each learned action at each offset, `trials` times with seeded sensor and
+    actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}."""
+    env = Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed))
+    table = {}
+    for a in actions:
+        labels = []
+        for off in offsets:
+            for k in range(trials):
+                ex = execute(brain, brain.is_of(a), env, off, steps=brain.lengths[a],
+                             seed=seed * 100_003 + 1000 * k + int(10 * off) + 500)
+                labels.append(ex.outcome.label)
+        table[a] = {"ok": sum(lab == a for lab in labels), "runs": len(labels), "labels": labels}
+    return table
+
+
+def format_table(table: dict[str, dict]) -> str:
+    rows = [f"{'action':6s} {'success':>9s}  outcomes"]
+    for a, r in table.items():
+        rows.append(f"{a:6s} {r['ok']:>3d} / {r['runs']:<3d}  {' '.join(r['labels'])}")
+    return "\n".join(rows)

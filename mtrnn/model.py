@@ -1,0 +1,303 @@
+"""Multiple-timescale RNN (MTRNN) of Arie et al. (2011) Sec 2.2.3-2.2.4, Eq 3-10.
+
+Units: input-output (IO) units in one softmax group per TPM (P 100, Vd 36, Vv 144), fast context
+(100, tau 2) and slow context (50, tau 10). Among the slow units, `n_is` intention units whose
+initial potentials are learned, one row per action program and shared by the robot's own and
+the demonstrator's sequences of that action (the paper averages per-sequence updates of Eq 10;
+a shared parameter is the same thing), and `n_mode` units whose potential is clamped to +100
+(self) or -100 (demonstrator) for the whole sequence. Every other initial potential is 0.
+
+Euler form of Eq 3 with Eq 4-5, for t = 0 .. T-2:
+
+    a_c(t)   = W_in q(t) + W_cc y_c(t) + b_c           (context input; q: IO input, Eq 5)
+    u_c(t+1) = (1 - 1/tau_c) u_c(t) + a_c(t) / tau_c,   y_c = sigmoid(u_c)
+    a_o(t)   = W_out y_c(t) + W_oo q(t) + b_o
+    u_o(t+1) = (1 - 1/tau_o) u_o(t) + a_o(t) / tau_o,   y_o = softmax per IO group  (Eq 4)
+
+so y_o(t) is the prediction of q(t). Open loop feeds q(t) = the TPM code of the real input;
+closed loop ("mental simulation") feeds q(t) = y_o(t). Which unit groups connect is the
+config's `connections` (target <- source); the default is Yamashita & Tani's (2008): IO <-> fast
+<-> slow, with no IO <-> slow and no IO -> IO links. Frozen masks are buffers; weights, biases
+and the IS table are parameters.
+
+Training uses `bptt`: a hand-written backward pass of Eq 8-9 (the KL loss of Eq 6 summed over
+steps and unmasked IO units), which is several times faster than autograd on this small,
+long-unrolled network; `tests/test_mtrnn.py` checks it against autograd.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import torch
+
+GROUPS = ("io", "fast", "slow")
+DEFAULT_CONNECTIONS = (("io", "fast"), ("fast", "io"), ("fast", "fast"), ("fast", "slow"),
+                       ("slow", "fast"), ("slow", "slow"))
+
+
+@dataclass
+class MTRNNConfig:
+    io_groups: tuple[int, ...] = (100, 36, 144)
+    n_fast: int = 100
+    n_slow: int = 50
+    tau_io: float = 1.0
+    tau_fast: float = 2.0
+    tau_slow: float = 10.0
+    n_is: int = 2
+    n_mode: int = 2
+    mode_potential: float = 100.0
+    connections: list[list[str]] = field(default_factory=lambda: [list(c) for c in
+                                                                   DEFAULT_CONNECTIONS])
+    init_scale: float = 0.1
+    is_init: float = 2.0          # IS rows start uniform in [-is_init, is_init] (seeded)
+    # Initial self-excitation of the IS units (bias -w/2 centres them): a latch-like start so
+    # the intention survives the ~60 steps to where the actions branch. 0 disables.
+    is_self_weight: float = 8.0
+    seed: int = 0
+
+    def validate(self) -> list[str]:
+        problems = []
+        for name in ("tau_io", "tau_fast", "tau_slow"):
+            if getattr(self, name) < 1:
+                problems.append(f"{name} must be >= 1 (Euler step of Eq 3), got "
+                                f"{getattr(self, name)}")
+        if self.n_is + self.n_mode > self.n_slow:
+            problems.append("n_is + n_mode must fit in n_slow")
+        for c in self.connections:
+            if len(c) != 2 or any(g not in GROUPS for g in c):
+                problems.append(f"connection {c} must be [target, source] with groups {GROUPS}")
+        if any(n <= 0 for n in self.io_groups):
+            problems.append("io_groups must be positive sizes")
+        return problems
+
+
+class MTRNN(torch.nn.Module):
+    def __init__(self, cfg: MTRNNConfig, n_actions: int):
+        super().__init__()
+        problems = cfg.validate()
+        if problems:
+            raise ValueError("invalid MTRNN config: " + "; ".join(problems))
+        self.cfg = cfg
+        self.n_io = sum(cfg.io_groups)
+        self.n_ctx = cfg.n_fast + cfg.n_slow
+        nf, C, N = cfg.n_fast, self.n_ctx, self.n_io
+        gen = torch.Generator().manual_seed(cfg.seed)
+
+        def mat(rows, cols):
+            return torch.nn.Parameter(
+                (torch.rand(rows, cols, generator=gen, dtype=torch.float64) * 2 - 1)
+                * cfg.init_scale)
+
+        conn = {tuple(c) for c in cfg.connections}
+        ctx_group = torch.tensor([0] * nf + [1] * cfg.n_slow)  # 0 fast, 1 slow
+        name = ("fast", "slow")
+
+        def ctx_mask(src: str) -> torch.Tensor:
+            return torch.tensor([float((name[g], src) in conn) for g in ctx_group])
+
+        m_in = ctx_mask("io")[:, None].expand(C, N)
+        m_cc = torch.stack([ctx_mask(name[g]) for g in ctx_group], 1)
+        m_out = torch.tensor([float(("io", name[g]) in conn) for g in ctx_group])
+        self.register_buffer("m_in", m_in.double().contiguous())
+        self.register_buffer("m_cc", m_cc.double().contiguous())
+        self.register_buffer("m_out", m_out[None, :].expand(N, C).double().contiguous())
+        self.register_buffer("m_oo", torch.full((N, N), float(("io", "io") in conn),
+                                                dtype=torch.float64))
+        self.W_in = mat(C, N)
+        self.W_cc = mat(C, C)
+        self.W_out = mat(N, C)
+        self.W_oo = mat(N, N)
+        self.b_c = torch.nn.Parameter(torch.zeros(C, dtype=torch.float64))
+        self.b_o = torch.nn.Parameter(torch.zeros(N, dtype=torch.float64))
+        # Distinct random starts break the symmetry between actions that share a first half.
+        self.IS = torch.nn.Parameter(
+            (torch.rand(n_actions, cfg.n_is, generator=gen, dtype=torch.float64) * 2 - 1)
+            * cfg.is_init)
+        with torch.no_grad():
+            idx = torch.arange(self.n_ctx)[nf:nf + cfg.n_is]
+            if cfg.is_self_weight:
+                self.W_cc[idx, idx] = cfg.is_self_weight
+                self.b_c[idx] = -cfg.is_self_weight / 2
+            for w, m in ((self.W_in, self.m_in), (self.W_cc, self.m_cc),
+                         (self.W_out, self.m_out), (self.W_oo, self.m_oo)):
+                w.mul_(m)
+        tau = torch.tensor([cfg.tau_fast] * nf + [cfg.tau_slow] * cfg.n_slow, dtype=torch.float64)
+        self.register_buffer("tau_c", tau)
+        self.is_idx = slice(nf, nf + cfg.n_is)
+        self.mode_idx = slice(nf + cfg.n_is, nf + cfg.n_is + cfg.n_mode)
+        bounds, s = [], 0
+        for n in cfg.io_groups:
+            bounds.append((s, s + n))
+            s += n
+        self.bounds = bounds
+
+    # -- pieces --------------------------------------------------------------------------------
+    def softmax_groups(self, u: torch.Tensor) -> torch.Tensor:
+        return torch.cat([torch.softmax(u[..., a:b], -1) for a, b in self.bounds], -1)
+
+    def initial_potential(self, is_values: torch.Tensor, mode: torch.Tensor) -> torch.Tensor:
+        """u_c(0) for a batch: IS rows (B, n_is), mode (B,) +1 self / -1 demonstrator."""
+        B = is_values.shape[0]
+        u = torch.zeros(B, self.n_ctx, dtype=is_values.dtype, device=is_values.device)
+        u = u.index_put((torch.arange(B)[:, None], torch.arange(self.n_ctx)[self.is_idx][None]),
+                        is_values) if self.cfg.n_is else u
+        u[:, self.mode_idx] = (mode.to(u)[:, None] * self.cfg.mode_potential)
+        return u
+
+    def masked_weights(self):
+        return (self.W_in * self.m_in, self.W_cc * self.m_cc, self.W_out * self.m_out,
+                self.W_oo * self.m_oo)
+
+    # -- generation (autograd-capable; used for imagery, planning and acting) ------------------
+    def init_state(self, is_values: torch.Tensor, mode: torch.Tensor) -> dict:
+        u_c = self.initial_potential(is_values, mode)
+        B = u_c.shape[0]
+        return {"u_c": u_c, "u_o": torch.zeros(B, self.n_io, dtype=u_c.dtype,
+                                               device=u_c.device), "mode": mode}
+
+    def step(self, state: dict, x_io: torch.Tensor) -> tuple[dict, torch.Tensor]:
+        """One step from state (u_c(t), u_o(t)) and IO input x(t) -> (state t+1, y_o(t+1))."""
+        W_in, W_cc, W_out, W_oo = self.masked_weights()
+        u_c, u_o = state["u_c"], state["u_o"]
+        y_c = torch.sigmoid(u_c)
+        a_c = x_io @ W_in.T + y_c @ W_cc.T + self.b_c
+        u_c1 = (1 - 1 / self.tau_c) * u_c + a_c / self.tau_c
+        mode_pot = state["mode"].to(u_c)[:, None] * self.cfg.mode_potential
+        u_c1 = torch.cat([u_c1[:, :self.mode_idx.start],
+                          mode_pot.expand(-1, self.cfg.n_mode),
+                          u_c1[:, self.mode_idx.stop:]], 1)
+        a_o = y_c @ W_out.T + x_io @ W_oo.T + self.b_o
+        u_o1 = (1 - 1 / self.cfg.tau_io) * u_o + a_o / self.cfg.tau_io
+        return {"u_c": u_c1, "u_o": u_o1, "mode": state["mode"]}, self.softmax_groups(u_o1)
+
+    def closed_loop(self, is_values: torch.Tensor, mode: torch.Tensor, x0: torch.Tensor,
+                    steps: int) -> dict[str, torch.Tensor]:
+        """Mental simulation: from IO input x0 (B, N) feed each prediction back as the next
+        input. Returns the whole history: y_o (B, steps, N) with y_o[:, 0] = x0, u_c, y_c."""
+        state = self.init_state(is_values, mode)
+        x = x0
+        ys, ucs = [x0], [state["u_c"]]
+        for _ in range(steps - 1):
+            state, x = self.step(state, x)
+            ys.append(x)
+            ucs.append(state["u_c"])
+        u_c = torch.stack(ucs, 1)
+        return {"y_o": torch.stack(ys, 1), "u_c": u_c, "y_c": torch.sigmoid(u_c)}
+
+    def open_loop(self, is_values: torch.Tensor, mode: torch.Tensor, q: torch.Tensor,
+                  ) -> dict[str, torch.Tensor]:
+        """Feed the real codes q (B, T, N); y_o[:, t] predicts q[:, t] (y_o[:, 0] = q[:, 0])."""
+        state = self.init_state(is_values, mode)
+        ys, ucs = [q[:, 0]], [state["u_c"]]
+        for t in range(q.shape[1] - 1):
+            state, y = self.step(state, q[:, t])
+            ys.append(y)
+            ucs.append(state["u_c"])
+        u_c = torch.stack(ucs, 1)
+        return {"y_o": torch.stack(ys, 1), "u_c": u_c, "y_c": torch.sigmoid(u_c)}
+
+    # -- training: forward and hand-written backward (Eq 6, 8, 9, 10) --------------------------
+    @torch.no_grad()
+    def bptt(self, q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor,
+             mode: torch.Tensor, open_ratio: float = 1.0,
+             ) -> tuple[float, float, dict[str, torch.Tensor]]:
+        """Forward over q (B, T, N) and gradients of the KL loss (Eq 6) by BPTT (Eq 8-10).
+
+        The IO input is x(t) = r q(t) + (1 - r) y_o(t) with r = `open_ratio`: 1 is the paper's
+        open loop (teacher forcing); below 1 part of each prediction is fed back, as in closed
+        loop, so the network must carry the action in its context (its IS) rather than read it
+        off the input. mask (B, T, N) is 1 where a step's IO unit has a target (0 for the P
+        group of demonstrator sequences, for step 0 and for padding). Returns (loss per
+        sequence, MSE per unmasked unit and step, grads by parameter name).
+        """
+        B, T, N = q.shape
+        C = self.n_ctx
+        dt = q.dtype
+        r = float(open_ratio)
+        W_in, W_cc, W_out, W_oo = self.masked_weights()
+        use_oo = bool(self.m_oo.any())
+        # Mode units keep their clamped potential through lam = 1, kap = 0: no clamp op per step.
+        lam_c, kap_c = (1 - 1 / self.tau_c).clone(), (1 / self.tau_c).clone()
+        lam_c[self.mode_idx], kap_c[self.mode_idx] = 1.0, 0.0
+        lam_o, kap_o = 1 - 1 / self.cfg.tau_io, 1 / self.cfg.tau_io
+        Wk_cc = kap_c[:, None] * W_cc                            # kap folded into the weights
+        Wk_in = kap_c[:, None] * W_in
+        bk_c = kap_c * self.b_c
+        qT = q.transpose(0, 1).contiguous()                      # (T, B, N)
+        mT = mask.transpose(0, 1)
+        u_c = torch.empty(T, B, C, dtype=dt)
+        y_c = torch.empty(T, B, C, dtype=dt)
+        u_o = torch.zeros(T, B, N, dtype=dt)
+        y_o = torch.empty(T, B, N, dtype=dt)
+        x = torch.empty(T, B, N, dtype=dt)
+        u_c[0] = self.initial_potential(self.IS[actions], mode)
+        torch.sigmoid(u_c[0], out=y_c[0])
+        y_o[0] = qT[0]
+        x[0] = qT[0]
+        WkT_cc, WkT_in, WT_out = Wk_cc.T.contiguous(), Wk_in.T.contiguous(), W_out.T.contiguous()
+        for t in range(T - 1):
+            a = torch.addcmul(bk_c, lam_c, u_c[t])
+            a.addmm_(y_c[t], WkT_cc).addmm_(x[t], WkT_in)
+            u_c[t + 1] = a
+            torch.sigmoid(a, out=y_c[t + 1])
+            ao = torch.addmm(self.b_o, y_c[t], WT_out)
+            if use_oo:
+                ao.addmm_(x[t], W_oo.T)
+            if lam_o == 0:
+                u_o[t + 1] = ao
+            else:
+                u_o[t + 1] = lam_o * u_o[t] + kap_o * ao
+            y_o[t + 1] = self.softmax_groups(u_o[t + 1])
+            if r < 1:
+                torch.add(r * qT[t + 1], y_o[t + 1], alpha=1 - r, out=x[t + 1])
+            else:
+                x[t + 1] = qT[t + 1]
+        eps = 1e-12
+        kl = (mT * qT * (torch.log(qT + eps) - torch.log(y_o + eps))).sum()
+        err = mT * (y_o - qT)
+        mse = float((err**2).sum() / mT.sum().clamp_min(1))
+        dy = y_c * (1 - y_c)
+        g_c = torch.empty(T, B, C, dtype=dt)
+        g_o = torch.empty(T, B, N, dtype=dt)
+        g_c[T - 1] = 0.0
+        g_o[T - 1] = err[T - 1]
+        g_c_next = g_c[T - 1]
+        for t in range(T - 2, -1, -1):
+            # Eq 9 for the context units; dE/du_o flows back to y_c(t) through a_o(t).
+            da_o = kap_o * g_o[t + 1]
+            tmp = torch.addmm(da_o @ W_out, g_c_next, Wk_cc).mul_(dy[t])
+            g_c[t] = torch.addcmul(tmp, lam_c, g_c_next)
+            g_c_next = g_c[t]
+            if t == 0:
+                break
+            # Eq 9 for the IO units: y - y*, plus what the fed-back prediction caused.
+            go = err[t].clone()
+            if r < 1:
+                dx = g_c[t + 1] @ Wk_in                         # = dE/da_c(t) @ W_in
+                if use_oo:
+                    dx.addmm_(da_o, W_oo)
+                v = (1 - r) * dx
+                yv = y_o[t] * v
+                go += yv - y_o[t] * torch.cat(
+                    [yv[:, a_:b_].sum(-1, keepdim=True).expand(-1, b_ - a_)
+                     for a_, b_ in self.bounds], -1)
+            if lam_o != 0:
+                go += lam_o * g_o[t + 1]
+            g_o[t] = go
+        g_c[:, :, self.mode_idx] = 0.0
+        da_c = (kap_c * g_c[1:]).reshape(-1, C)                 # dE/da_c(t), t = 0 .. T-2
+        da_o = (kap_o * g_o[1:]).reshape(-1, N)                 # dE/da_o(t)
+        yc_prev = y_c[:-1].reshape(-1, C)
+        x_prev = x[:-1].reshape(-1, N)
+        grads = {
+            "W_in": (da_c.T @ x_prev) * self.m_in,
+            "W_cc": (da_c.T @ yc_prev) * self.m_cc,
+            "b_c": da_c.sum(0),
+            "W_out": (da_o.T @ yc_prev) * self.m_out,
+            "W_oo": (da_o.T @ x_prev) * self.m_oo if use_oo else torch.zeros_like(self.W_oo),
+            "b_o": da_o.sum(0),
+            "IS": torch.zeros_like(self.IS).index_add_(0, actions, g_c[0][:, self.is_idx]),
+        }
+        grads = {k: v / B for k, v in grads.items()}
+        return float(kl) / B, mse, grads

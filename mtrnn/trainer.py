@@ -1,0 +1,175 @@
+"""Training: TPMs first (on all teaching data), then the MTRNN by BPTT (Arie et al. 2011 Eq 6-10).
+
+Full-batch: every epoch runs all training sequences through `MTRNN.bptt` (KL loss of Eq 6,
+gradients of Eq 8-10) and takes one optimizer step. `optim.name = sgd` is the paper's plain
+gradient descent (Eq 7, 10); the default Adam converges far faster. Gradients are clipped by
+global norm. A loss that turns NaN/inf or grows past `diverge_factor` x its first value stops
+training with a clear error instead of writing garbage. The loop is deterministic, so a run
+resumed from a checkpoint ends with the same weights as one that never stopped.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from mtrnn.brain import Brain, TPMConfig
+from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
+from mtrnn.data import MODALITIES, Batch, make_batch
+from mtrnn.model import MTRNN, MTRNNConfig
+from robots.demos import Demo
+from tpm.som import SOM
+
+
+@dataclass
+class OptimConfig:
+    name: str = "adam"          # adam | sgd (the paper's plain gradient descent)
+    lr: float = 0.003
+    betas: tuple[float, float] = (0.9, 0.999)
+    clip: float = 10.0          # global gradient-norm clip; 0 disables
+    is_lr_scale: float = 1.0    # the IS table's learning rate is lr times this
+    diverge_factor: float = 100.0
+
+
+@dataclass
+class LoopConfig:
+    epochs: int = 1500
+    open_ratio: float = 0.7        # share of the real input in the IO input (1: open loop)
+    target_mse: float = 0.000733   # the paper's figure; the epoch that reaches it is reported
+    checkpoint_every: int = 250
+    log_every: int = 25
+    threads: int = 0               # torch threads; 0 leaves torch's default
+
+
+class TrainingDiverged(RuntimeError):
+    pass
+
+
+def fit_tpms(demos: list[Demo], cfg: TPMConfig) -> dict[str, SOM]:
+    """Train the three maps on all teaching data of both modes (the demonstrator's P is the
+    robot's idle home posture, so P's map sees only the robot's own sequences)."""
+    maps = {}
+    for k in MODALITIES:
+        som_cfg = getattr(cfg, k)
+        x = np.concatenate([getattr(d, k) for d in demos if not (k == "P" and d.mode == "other")])
+        maps[k] = SOM(som_cfg, x.shape[1]).fit(torch.as_tensor(x))
+    return maps
+
+
+def build(demos: list[Demo], tpm_cfg: TPMConfig, model_cfg: MTRNNConfig, dtype=torch.float32,
+          clf_cfg: ClassifierConfig | None = None) -> tuple[Brain, Batch]:
+    actions = sorted({d.action for d in demos})
+    maps = fit_tpms(demos, tpm_cfg)
+    model = MTRNN(model_cfg, len(actions)).to(dtype)
+    batch = make_batch(demos, maps, actions)
+    lengths = {a: int(round(np.mean([d.steps for d in demos if d.action == a]))) for a in actions}
+    own = [d for d in demos if d.mode == "self"]
+    x0 = torch.as_tensor(np.mean([batch.q[i, 0].numpy() for i, d in enumerate(demos)
+                                  if d.mode == "self"], axis=0))
+    clf = PrimitiveClassifier.from_demos(own, clf_cfg or ClassifierConfig())
+    brain = Brain(maps, model, actions, clf, lengths, x0)
+    return brain, batch
+
+
+def make_optimizer(named: list[tuple[str, torch.nn.Parameter]], cfg: OptimConfig,
+                   ) -> torch.optim.Optimizer:
+    groups = [{"params": [p for n, p in named if n != "IS"]},
+              {"params": [p for n, p in named if n == "IS"], "lr": cfg.lr * cfg.is_lr_scale}]
+    if cfg.name == "adam":
+        return torch.optim.Adam(groups, lr=cfg.lr, betas=tuple(cfg.betas))
+    if cfg.name == "sgd":
+        return torch.optim.SGD(groups, lr=cfg.lr)
+    raise ValueError(f"optim.name must be adam or sgd, got {cfg.name!r}")
+
+
+def _opt_params(opt: torch.optim.Optimizer) -> list:
+    return [p for g in opt.param_groups for p in g["params"]]
+
+
+def optimizer_tensors(opt: torch.optim.Optimizer, names: list[str]) -> dict[str, torch.Tensor]:
+    out = {}
+    for name, p in zip(names, _opt_params(opt), strict=True):
+        for k, v in opt.state.get(p, {}).items():
+            if torch.is_tensor(v):
+                out[f"optim.{name}.{k}"] = v
+    return out
+
+
+def restore_optimizer(opt: torch.optim.Optimizer, names: list[str], tensors: dict) -> None:
+    for name, p in zip(names, _opt_params(opt), strict=True):
+        state = {k.split(".")[-1]: v.clone() for k, v in tensors.items()
+                 if k.startswith(f"optim.{name}.")}
+        if state:
+            opt.state[p] = state
+
+
+def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopConfig,
+               start_epoch: int = 0, opt_tensors: dict | None = None,
+               history: dict | None = None,
+               on_log: Callable[[int, dict], None] | None = None,
+               on_checkpoint: Callable[[int, torch.optim.Optimizer, dict], None] | None = None,
+               ) -> dict:
+    """Run epochs start_epoch .. loop.epochs-1. Returns the history dict (loss, mse per epoch,
+    first epoch at target MSE, wall time)."""
+    if loop.threads:
+        torch.set_num_threads(loop.threads)
+    model = brain.model
+    named = [(n, p) for n, p in model.named_parameters() if n != "IS"] + [("IS", model.IS)]
+    names = [n for n, _ in named]
+    params = [p for _, p in named]
+    opt = make_optimizer(named, optim_cfg)
+    if opt_tensors:
+        restore_optimizer(opt, names, opt_tensors)
+    dt = brain.dtype
+    q, mask, mode = batch.q.to(dt), batch.mask.to(dt), batch.mode.to(dt)
+    h = history or {"loss": [], "mse": [], "epoch_at_target": None, "wall_s": 0.0}
+    first_loss = h["loss"][0] if h["loss"] else None
+    t0 = time.perf_counter() - h["wall_s"]
+    bar = tqdm(range(start_epoch, loop.epochs), initial=start_epoch, total=loop.epochs,
+               desc="MTRNN", disable=not sys.stderr.isatty(), leave=False)
+    for epoch in bar:
+        loss, mse, grads = model.bptt(q, mask, batch.actions, mode, loop.open_ratio)
+        if first_loss is None:
+            first_loss = loss
+        if not math.isfinite(loss) or loss > optim_cfg.diverge_factor * first_loss:
+            raise TrainingDiverged(
+                f"epoch {epoch}: loss {loss:.4g} (first {first_loss:.4g}) diverged; lower "
+                f"optim.lr (now {optim_cfg.lr}) or set optim.clip (now {optim_cfg.clip})")
+        for p, n in zip(params, names, strict=True):
+            p.grad = grads[n]
+        if optim_cfg.clip > 0:
+            torch.nn.utils.clip_grad_norm_(params, optim_cfg.clip)
+        opt.step()
+        h["loss"].append(loss)
+        h["mse"].append(mse)
+        if h["epoch_at_target"] is None and mse <= loop.target_mse:
+            h["epoch_at_target"] = epoch
+            h["wall_s_at_target"] = time.perf_counter() - t0
+        h["wall_s"] = time.perf_counter() - t0
+        if on_log and (epoch % loop.log_every == 0 or epoch == loop.epochs - 1):
+            on_log(epoch, {"loss": loss, "mse": mse})
+        bar.set_postfix(loss=f"{loss:.2f}", mse=f"{mse:.2e}", refresh=False)
+        if on_checkpoint and ((epoch + 1) % loop.checkpoint_every == 0
+                              or epoch == loop.epochs - 1):
+            on_checkpoint(epoch, opt, h)
+    return h
+
+
+def final_mse(brain: Brain, batch: Batch) -> tuple[float, dict[str, float]]:
+    """The paper's MSE with the trained weights, overall and per modality."""
+    from mtrnn.data import mse_by_modality
+
+    dt = brain.dtype
+    with torch.no_grad():
+        _, mse, _ = brain.model.bptt(batch.q.to(dt), batch.mask.to(dt), batch.actions,
+                                     batch.mode.to(dt))
+        out = brain.model.open_loop(brain.model.IS[batch.actions], batch.mode.to(dt),
+                                    batch.q.to(dt))
+    return mse, mse_by_modality(out["y_o"].double(), batch, brain.sizes)

@@ -1,0 +1,110 @@
+"""MTRNN: the hand-written BPTT equals autograd; structure and masks; training reduces the
+loss; divergence is caught."""
+
+import pytest
+import torch
+
+from mtrnn.model import MTRNN, MTRNNConfig
+from mtrnn.trainer import LoopConfig, OptimConfig, TrainingDiverged
+
+
+def small(**kw):
+    cfg = MTRNNConfig(io_groups=[5, 3, 4], n_fast=6, n_slow=5, init_scale=0.5, **kw)
+    m = MTRNN(cfg, n_actions=3).double()
+    with torch.no_grad():
+        m.b_c.normal_()
+        m.b_o.normal_()
+    return m
+
+
+def codes(m, B, T, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    x = torch.rand(B, T, m.n_io, generator=g, dtype=torch.float64)
+    return torch.cat([x[..., a:b] / x[..., a:b].sum(-1, keepdim=True) for a, b in m.bounds], -1)
+
+
+@pytest.mark.parametrize("extra,tau_io,ratio", [
+    ([], 1.0, 1.0), ([], 1.0, 0.6), ([["io", "io"], ["io", "slow"], ["slow", "io"]], 2.0, 0.7)])
+def test_bptt_matches_autograd(extra, tau_io, ratio):
+    m = small(tau_io=tau_io)
+    m.cfg.connections += extra
+    m = MTRNN(m.cfg, 3).double()
+    B, T = 4, 9
+    q = codes(m, B, T)
+    mask = torch.ones_like(q)
+    mask[:, 0] = 0
+    mask[1, :, :5] = 0        # a demonstrator sequence: no P target
+    mask[2, 6:] = 0           # a shorter, padded sequence
+    actions, mode = torch.tensor([0, 1, 2, 1]), torch.tensor([1.0, -1.0, 1.0, -1.0])
+    loss, _, grads = m.bptt(q, mask, actions, mode, open_ratio=ratio)
+    state, x, ys = m.init_state(m.IS[actions], mode), q[:, 0], [q[:, 0]]
+    for t in range(T - 1):
+        state, y = m.step(state, x)
+        ys.append(y)
+        x = ratio * q[:, t + 1] + (1 - ratio) * y
+    y = torch.stack(ys, 1)
+    ref = (mask * q * (torch.log(q + 1e-12) - torch.log(y + 1e-12))).sum() / B
+    ref.backward()
+    assert loss == pytest.approx(float(ref), rel=1e-10)
+    for name, g in grads.items():
+        torch.testing.assert_close(g, getattr(m, name).grad, rtol=1e-7, atol=1e-10, msg=name)
+
+
+def test_structure_follows_the_paper():
+    m = MTRNN(MTRNNConfig(), n_actions=3)
+    assert m.n_io == 280 and m.n_ctx == 150
+    assert m.IS.shape == (3, 2)
+    # no IO <-> slow links, no IO -> IO links by default
+    assert m.m_in[100:].sum() == 0 and m.m_out[:, 100:].sum() == 0 and m.m_oo.sum() == 0
+    u0 = m.initial_potential(m.IS[[0, 0]].detach(), torch.tensor([1.0, -1.0]))
+    assert u0[0, m.mode_idx].tolist() == [100.0, 100.0]
+    assert u0[1, m.mode_idx].tolist() == [-100.0, -100.0]
+    assert torch.equal(u0[0, m.is_idx], u0[1, m.is_idx])  # shared across modes
+    state = m.init_state(m.IS[[0]].detach(), torch.tensor([1.0]))
+    for _ in range(5):
+        state, y = m.step(state, torch.full((1, 280), 1 / 100, dtype=torch.float64))
+    assert state["u_c"][0, m.mode_idx].tolist() == [100.0, 100.0]   # clamped
+    for a, b in m.bounds:
+        torch.testing.assert_close(y[0, a:b].sum(), torch.tensor(1.0, dtype=y.dtype))
+
+
+def test_bad_config_is_refused():
+    with pytest.raises(ValueError, match="tau_fast must be >= 1"):
+        MTRNN(MTRNNConfig(tau_fast=0.5), 1)
+    with pytest.raises(ValueError, match="connection"):
+        MTRNN(MTRNNConfig(connections=[["io", "brain"]]), 1)
+
+
+def _fake_brain(m):
+    class B:
+        model = m
+        dtype = torch.float64
+    return B()
+
+
+def _batch(m, B=3, T=12):
+    from mtrnn.data import Batch
+    q = codes(m, B, T, seed=3)
+    mask = torch.ones_like(q)
+    mask[:, 0] = 0
+    return Batch(q=q, mask=mask, actions=torch.tensor([0, 1, 2]),
+                 mode=torch.ones(B, dtype=torch.float64), lengths=torch.full((B,), T), names=[])
+
+
+def test_training_reduces_loss_and_divergence_is_caught():
+    from mtrnn.trainer import train_loop
+
+    m = small()
+    h = train_loop(_fake_brain(m), _batch(m), OptimConfig(lr=0.01), LoopConfig(epochs=150,
+                                                                              open_ratio=1.0))
+    assert h["loss"][-1] < 0.5 * h["loss"][0]
+    m = small()
+    with pytest.raises(TrainingDiverged, match="lower optim.lr"):
+        train_loop(_fake_brain(m), _batch(m), OptimConfig(name="sgd", lr=1e3, clip=0,
+                                                          diverge_factor=2.0),
+                   LoopConfig(epochs=50, open_ratio=1.0))
+    m = small()
+    bad = _batch(m)
+    bad.q[1, 4, 2] = float("nan")
+    with pytest.raises(TrainingDiverged, match="epoch 0: loss nan"):
+        train_loop(_fake_brain(m), bad, OptimConfig(), LoopConfig(epochs=5, open_ratio=1.0))

@@ -1,0 +1,119 @@
+"""train.py's run: summary, checkpoints (atomic, validated), resume, TensorBoard, config errors."""
+
+import json
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+import torch
+
+from mtrnn.app import DataConfig, EvalConfig, TrainApp, run
+from mtrnn.brain import Brain
+from mtrnn.checkpoint import CheckpointError
+from mtrnn.model import MTRNNConfig
+from mtrnn.trainer import LoopConfig
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def quick(epochs=20, **kw) -> TrainApp:
+    return TrainApp(
+        data=DataConfig(root=str(ROOT / "data/demos")),
+        loop=LoopConfig(epochs=epochs, checkpoint_every=10, log_every=5),
+        eval=EvalConfig(is_map_n=4, execute=False), **kw)
+
+
+@pytest.fixture(scope="module")
+def first_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("outputs")
+    run_dir = out / "a"
+    summary = run(quick(), run_dir, outputs=out, log=lambda *_: None)
+    return out, run_dir, summary
+
+
+def test_summary_and_latest(first_run):
+    out, run_dir, summary = first_run
+    on_disk = json.loads((run_dir / "summary.json").read_text())
+    assert on_disk == json.loads(json.dumps(summary))
+    for key in ("mse", "mse_by_modality", "epochs", "wall_s", "is", "is_map", "tpm"):
+        assert key in on_disk
+    assert set(on_disk["is"]) == {"RK", "UK", "UL"}
+    assert (out / "latest").resolve() == run_dir.resolve()
+
+
+def test_same_seed_same_numbers(first_run, tmp_path):
+    _, _, summary = first_run
+    again = run(quick(), tmp_path / "b", log=lambda *_: None)
+    for k in ("mse", "mse_by_modality", "is", "is_map"):
+        assert again[k] == summary[k], k
+
+
+def test_resume_ends_with_the_same_weights(tmp_path):
+    straight = tmp_path / "straight"
+    run(quick(epochs=30), straight, log=lambda *_: None)
+    part = tmp_path / "part"
+    run(quick(epochs=20), part, log=lambda *_: None)
+    run(replace(quick(epochs=30), resume=True, resume_dir=str(part)), tmp_path / "ignored",
+        log=lambda *_: None)
+    a, _, _ = Brain.load(straight / "checkpoint")
+    b, _, meta = Brain.load(part / "checkpoint")
+    assert meta["epoch"] == 29
+    for (n, p), (_, q) in zip(a.model.named_parameters(), b.model.named_parameters(),
+                              strict=True):
+        assert torch.equal(p, q), n
+
+
+def test_tensorboard_has_the_map(first_run):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    _, run_dir, _ = first_run
+    acc = EventAccumulator(str(run_dir / "tb"), size_guidance={"images": 0})
+    acc.Reload()
+    tags = acc.Tags()
+    assert "is_map" in tags["images"] and "time_courses" in tags["images"]
+    assert "train/loss" in tags["scalars"] and len(acc.Scalars("train/mse")) >= 4
+
+
+def test_corrupt_checkpoint_is_refused_and_kept(first_run, tmp_path):
+    _, run_dir, _ = first_run
+    import shutil
+
+    d = tmp_path / "c"
+    shutil.copytree(run_dir, d)
+    st = d / "checkpoint.safetensors"
+    st.write_bytes(st.read_bytes()[:1000])
+    before = st.read_bytes()
+    with pytest.raises(CheckpointError, match="truncated or corrupt"):
+        Brain.load(d / "checkpoint")
+    assert st.read_bytes() == before
+    (d / "checkpoint.json").write_text("{")
+    with pytest.raises(CheckpointError, match="not valid JSON"):
+        Brain.load(d / "checkpoint")
+
+
+def test_other_model_size_is_refused(first_run):
+    _, run_dir, _ = first_run
+    with pytest.raises(CheckpointError, match="another model size.*n_fast"):
+        Brain.load(run_dir / "checkpoint", expect=MTRNNConfig(n_fast=64))
+
+
+def test_bad_values_fail_before_training(tmp_path):
+    with pytest.raises(ValueError, match="optim.lr must be > 0.*unknown actions"):
+        cfg = quick()
+        cfg.optim.lr = -1
+        cfg.data.actions = ["RK", "ZZ"]
+        run(cfg, tmp_path / "x", log=lambda *_: None)
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.parametrize("arg,needle", [("lopp.epochs=3", "lopp"),
+                                        ("loop.epochs=many", "loop.epochs")])
+def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
+    r = subprocess.run([sys.executable, str(ROOT / "train.py"), arg,
+                        f"hydra.run.dir={tmp_path}/run"], capture_output=True, text=True,
+                       cwd=ROOT, timeout=120)
+    assert r.returncode != 0
+    assert needle in r.stderr
+    assert not (tmp_path / "run" / "checkpoint.json").exists()

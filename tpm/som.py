@@ -1,0 +1,87 @@
+"""Kohonen self-organising map as a topology-preserving map (TPM), Arie et al. (2011) Sec 2.2.2.
+
+Training is the batch SOM (Kohonen 2001): every epoch assigns each sample to its best-matching
+unit and moves each reference vector to the neighbourhood-weighted mean of the samples, with a
+Gaussian lattice neighbourhood shrinking geometrically from `radius_start` to `radius_end`. It
+is deterministic for a seed, vectorised over all samples and runs on CPU or GPU.
+
+    q_i = exp(-||k_i - x||^2 / sigma) / sum_j exp(-||k_j - x||^2 / sigma)     (Eq 1, encode)
+    x_hat = sum_i y_i k_i                                                     (Eq 2, decode)
+
+sigma is the paper's 0.1 by default; because squared distances grow with a modality's dimension
+(8 arm joints, 2 neck joints, 192 retina cells) the config gives each map its own sigma.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+
+@dataclass
+class SOMConfig:
+    rows: int = 10
+    cols: int = 10
+    sigma: float = 0.1          # Eq 1's sigma for this modality
+    epochs: int = 60
+    radius_start: float | None = None  # lattice units; None: half the larger side
+    radius_end: float = 0.5
+    seed: int = 0
+
+
+class SOM(torch.nn.Module):
+    """A trained map: reference vectors `ref` (rows*cols, dim) are a frozen buffer."""
+
+    def __init__(self, cfg: SOMConfig, dim: int):
+        super().__init__()
+        self.cfg = cfg
+        r, c = torch.meshgrid(torch.arange(cfg.rows), torch.arange(cfg.cols), indexing="ij")
+        self.register_buffer("grid", torch.stack([r.flatten(), c.flatten()], 1).double())
+        self.register_buffer("ref", torch.zeros(cfg.rows * cfg.cols, dim, dtype=torch.float64))
+
+    @property
+    def size(self) -> int:
+        return self.cfg.rows * self.cfg.cols
+
+    def fit(self, x: torch.Tensor) -> SOM:
+        """Batch-SOM training on samples x (N, dim)."""
+        x = x.to(self.ref.device, torch.float64)
+        cfg = self.cfg
+        gen = torch.Generator().manual_seed(cfg.seed)
+        idx = torch.randperm(len(x), generator=gen)[: self.size]
+        if len(idx) < self.size:  # fewer samples than units: repeat them
+            idx = idx.repeat(self.size // len(idx) + 1)[: self.size]
+        ref = x[idx.to(x.device)].clone()
+        r0 = cfg.radius_start or max(cfg.rows, cfg.cols) / 2
+        lattice_d2 = torch.cdist(self.grid, self.grid) ** 2
+        for e in range(cfg.epochs):
+            radius = r0 * (cfg.radius_end / r0) ** (e / max(cfg.epochs - 1, 1))
+            bmu = torch.cdist(x, ref).argmin(1)
+            h = torch.exp(-lattice_d2[bmu] / (2 * radius**2))  # (N, units)
+            ref = (h.T @ x) / h.sum(0).clamp_min(1e-12)[:, None]
+        self.ref.copy_(ref)
+        return self
+
+    def sq_dist(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.cdist(x.to(self.ref), self.ref) ** 2
+
+    def encode(self, x: torch.Tensor) -> torch.Tensor:
+        """Eq 1: (..., dim) -> (..., units) softmax population code."""
+        shape = x.shape[:-1]
+        d2 = self.sq_dist(x.reshape(-1, x.shape[-1]))
+        return torch.softmax(-d2 / self.cfg.sigma, dim=-1).reshape(*shape, self.size)
+
+    def decode(self, y: torch.Tensor) -> torch.Tensor:
+        """Eq 2: (..., units) activations -> (..., dim) sensor vector."""
+        return y.to(self.ref) @ self.ref
+
+    def quantisation_error(self, x: torch.Tensor) -> float:
+        """Mean distance from each sample to its best-matching reference vector."""
+        return float(self.sq_dist(x).min(1).values.sqrt().mean())
+
+    def topographic_error(self, x: torch.Tensor) -> float:
+        """Share of samples whose two best-matching units are not lattice neighbours."""
+        two = self.sq_dist(x).topk(2, largest=False).indices
+        d = (self.grid[two[:, 0]] - self.grid[two[:, 1]]).abs().max(1).values
+        return float((d > 1).double().mean())
