@@ -6,6 +6,7 @@ defaults:
   - model: mtrnn
   - optim: adam
   - _self_
+  - experiment: null
 
 name: train
 seed: 0

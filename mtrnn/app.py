@@ -23,6 +23,7 @@ from mtrnn.trainer import (
     LoopConfig,
     OptimConfig,
     build,
+    extend,
     final_mse,
     optimizer_tensors,
     train_loop,
@@ -35,6 +36,8 @@ class DataConfig:
     root: str = "data/demos"
     actions: list[str] = field(default_factory=lambda: ["RK", "UK", "UL"])
     modes: list[str] = field(default_factory=lambda: ["self", "other"])
+    # actions learned only by watching: their self-mode sequences are left out of training
+    observe_only: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -44,6 +47,7 @@ class EvalConfig:
     offsets: list[float] = field(default_factory=lambda: [-2.0, -1.0, 0.0, 1.0, 2.0])
     trials: int = 3
     noise: float = 0.005
+    recognize: bool = True   # IS inference on the demonstrator's sequences of learned actions
 
 
 @dataclass
@@ -52,6 +56,7 @@ class TrainApp:
     seed: int = 0
     resume: bool = False
     resume_dir: str | None = None   # default for resume=true: outputs/latest
+    init_from: str | None = None    # continue training a finished run (e.g. outputs/latest)
     dtype: str = "float32"
     data: DataConfig = field(default_factory=DataConfig)
     tpm: TPMConfig = field(default_factory=TPMConfig)
@@ -74,6 +79,11 @@ def validate(cfg: TrainApp) -> list[str]:
     bad = [a for a in cfg.data.actions if a not in ("RK", "RL", "UK", "UL")]
     if bad:
         problems.append(f"data.actions has unknown actions {bad}; known: RK, RL, UK, UL")
+    bad = [a for a in cfg.data.observe_only if a not in cfg.data.actions]
+    if bad:
+        problems.append(f"data.observe_only {bad} must also be in data.actions")
+    if cfg.resume and cfg.init_from:
+        problems.append("resume and init_from exclude each other")
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
     return problems
@@ -81,6 +91,7 @@ def validate(cfg: TrainApp) -> list[str]:
 
 def point_latest(outputs: Path, run_dir: Path) -> None:
     """outputs/latest -> run_dir, replaced atomically."""
+    outputs.mkdir(parents=True, exist_ok=True)
     link = outputs / "latest"
     tmp = outputs / f".latest-{os.getpid()}"
     if tmp.is_symlink() or tmp.exists():
@@ -96,8 +107,9 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
     run_dir = Path(run_dir)
     torch.manual_seed(cfg.seed)
     dtype = getattr(torch, cfg.dtype)
-    demos = load_demos(cfg.data.root, actions=tuple(cfg.data.actions),
-                       modes=tuple(cfg.data.modes))
+    demos = [d for d in load_demos(cfg.data.root, actions=tuple(cfg.data.actions),
+                                   modes=tuple(cfg.data.modes))
+             if not (d.mode == "self" and d.action in cfg.data.observe_only)]
     ckpt = run_dir / "checkpoint"
     resume_tensors, resume_meta = None, None
     if cfg.resume:
@@ -108,6 +120,14 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         ckpt = run_dir / "checkpoint"
         batch = make_batch(demos, brain.maps, brain.actions)  # codes from the saved maps
         log(f"resuming {run_dir} at epoch {resume_meta['epoch'] + 1}")
+    elif cfg.init_from:
+        src = Path(cfg.init_from)
+        src = src / "checkpoint" if (src / "checkpoint.json").exists() else src
+        base, _, _ = Brain.load(src.resolve(), expect=cfg.model)
+        brain = extend(base, demos)
+        batch = make_batch(demos, brain.maps, brain.actions)
+        log(f"continuing {src.resolve()} ({base.actions}) with {brain.actions}; "
+            f"{len(demos)} sequences")
     else:
         t_tpm = time.perf_counter()
         brain, batch = build(demos, cfg.tpm, cfg.model, dtype)
@@ -134,13 +154,14 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
     history = train_loop(brain, batch, cfg.optim, cfg.loop, start, opt_t, history,
                          on_log, on_checkpoint)
     mse, by_mod = final_mse(brain, batch)
-    log(f"trained {cfg.loop.epochs} epochs in {history['wall_s']:.1f} s: MSE {mse:.6f} "
+    log(f"trained {len(history['loss'])} epochs in {history['wall_s']:.1f} s: MSE {mse:.6f} "
         f"(paper 0.000733; first reached at epoch {history['epoch_at_target']})")
     summary = {
-        "mse": mse, "mse_by_modality": by_mod, "epochs": cfg.loop.epochs,
+        "mse": mse, "mse_by_modality": by_mod, "epochs": len(history["loss"]),
         "wall_s": history["wall_s"], "epoch_at_target": history["epoch_at_target"],
         "wall_s_at_target": history.get("wall_s_at_target"),
-        "target_mse": cfg.loop.target_mse,
+        "target_mse": cfg.loop.target_mse, "actions": brain.actions,
+        "init_from": cfg.init_from,
         "is": {a: brain.is_of(a).tolist() for a in brain.actions},
         "tpm": {k: {"quantisation_error": brain.maps[k].quantisation_error(x),
                     "topographic_error": brain.maps[k].topographic_error(x)}
@@ -193,6 +214,14 @@ def evaluate(brain: Brain, demos, ev: EvalConfig, writer, log=print) -> dict:
         + ", ".join(f"{a} -> {lab}" for a, lab in labels.items()))
     emb = torch.stack([brain.is_of(d.action) for d in demos]).float()
     writer.add_embedding(emb, metadata=[f"{d.action} {d.mode}" for d in demos], tag="IS")
+    others = [d for d in demos if d.mode == "other" and d.action in brain.actions]
+    if ev.recognize and others:
+        from mtrnn.recognize import recognize
+        r = recognize(brain, others)
+        out["recognition"] = {"accuracy": r["accuracy"], "labels": r["labels"],
+                              "truth": r["truth"], "wall_s": r["wall_s"]}
+        log(f"recognition by IS inference: {100 * r['accuracy']:.0f}% of {len(others)} "
+            f"demonstrator sequences ({r['wall_s']:.1f} s)")
     if ev.execute:
         table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise)
         out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}

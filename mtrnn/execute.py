@@ -28,14 +28,21 @@ class Execution:
 
 @torch.no_grad()
 def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: float = 0.0,
-            steps: int = 150, seed: int | None = None) -> Execution:
+            steps: int = 150, seed: int | None = None,
+            feedback: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> Execution:
+    """Act from one IS. `feedback` is, per modality (P, Vd, Vv), the share of the real sensor's
+    code in the network's input, the rest being its own prediction: (1, 1, 1) is the paper's
+    sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms."""
     obs = env.reset(offset_cm=offset_cm, mode="self", seed=seed)
     dt = brain.dtype
     state = brain.model.init_state(torch.as_tensor(is_value, dtype=dt).reshape(1, -1),
                                    torch.ones(1, dtype=dt))
+    r = torch.cat([torch.full((n,), float(f), dtype=dt) for n, f in zip(brain.sizes, feedback,
+                                                                        strict=True)])
+    y = brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None])
     P, P_hat, block, Vv = [obs.P], [obs.P], [obs.block], [obs.Vv]
     for _ in range(steps - 1):
-        x = brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None])
+        x = r * brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None]) + (1 - r) * y
         state, y = brain.model.step(state, x)
         p_hat = brain.decode(y)["P"][0]
         obs = env.step_scaled(p_hat)
@@ -48,7 +55,8 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
 
 
 def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
-                  noise: float = 0.01, seed: int = 0) -> dict[str, dict]:
+                  noise: float = 0.01, seed: int = 0,
+                  feedback: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> dict[str, dict]:
     """Execute each learned action at each offset, `trials` times with seeded sensor and
     actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}."""
     env = Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed))
@@ -58,7 +66,8 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
         for off in offsets:
             for k in range(trials):
                 ex = execute(brain, brain.is_of(a), env, off, steps=brain.lengths[a],
-                             seed=seed * 100_003 + 1000 * k + int(10 * off) + 500)
+                             seed=seed * 100_003 + 1000 * k + int(10 * off) + 500,
+                             feedback=feedback)
                 labels.append(ex.outcome.label)
         table[a] = {"ok": sum(lab == a for lab in labels), "runs": len(labels), "labels": labels}
     return table
@@ -69,3 +78,36 @@ def format_table(table: dict[str, dict]) -> str:
     for a, r in table.items():
         rows.append(f"{a:6s} {r['ok']:>3d} / {r['runs']:<3d}  {' '.join(r['labels'])}")
     return "\n".join(rows)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """python -m mtrnn.execute [--checkpoint outputs/latest] : print the success table."""
+    import argparse
+    from pathlib import Path
+
+    ap = argparse.ArgumentParser(prog="python -m mtrnn.execute", description=main.__doc__)
+    ap.add_argument("--checkpoint", default="outputs/latest",
+                    help="a run directory or its checkpoint (default outputs/latest)")
+    ap.add_argument("--actions", nargs="*", help="default: every learned action")
+    ap.add_argument("--offsets", nargs="*", type=float, default=[-2, -1, 0, 1, 2])
+    ap.add_argument("--trials", type=int, default=3)
+    ap.add_argument("--noise", type=float, default=0.005)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--feedback", default="1,1,1",
+                    help="share of the real P,Vd,Vv in the input (1,1,1: sensory-guided, the "
+                         "paper's; 0,0,0: imagery played on the arms)")
+    a = ap.parse_args(argv)
+    path = Path(a.checkpoint)
+    if (path / "checkpoint").exists():
+        path = path / "checkpoint"
+    brain, _, _ = Brain.load(path)
+    fb = tuple(float(v) for v in a.feedback.split(","))
+    if len(fb) != 3:
+        ap.error("--feedback takes three numbers, e.g. 1,1,1")
+    table = success_table(brain, a.actions or brain.actions, tuple(a.offsets), a.trials,
+                          a.noise, a.seed, fb)
+    print(format_table(table))
+
+
+if __name__ == "__main__":
+    main()

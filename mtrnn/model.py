@@ -236,6 +236,9 @@ class MTRNN(torch.nn.Module):
         y_o[0] = qT[0]
         x[0] = qT[0]
         WkT_cc, WkT_in, WT_out = Wk_cc.T.contiguous(), Wk_in.T.contiguous(), W_out.T.contiguous()
+        if r == 1:
+            return self._bptt_open(qT, mT, actions, u_c, y_c, lam_c, kap_c, Wk_cc, WkT_cc,
+                                   WkT_in, bk_c, use_oo, W_out, W_oo)
         for t in range(T - 1):
             a = torch.addcmul(bk_c, lam_c, u_c[t])
             a.addmm_(y_c[t], WkT_cc).addmm_(x[t], WkT_in)
@@ -285,6 +288,53 @@ class MTRNN(torch.nn.Module):
             if lam_o != 0:
                 go += lam_o * g_o[t + 1]
             g_o[t] = go
+        return self._grads(actions, x, y_c, g_c, g_o, kap_c, kap_o, use_oo, float(kl), mse)
+
+    def _bptt_open(self, qT, mT, actions, u_c, y_c, lam_c, kap_c, Wk_cc, WkT_cc, WkT_in, bk_c,
+                   use_oo, W_out, W_oo):
+        """`bptt` for open_ratio = 1 (teacher forcing): the IO input is the data, so the input
+        projections, the outputs and their error terms are each one matmul over all steps and
+        only the context recurrence is stepped."""
+        T, B, N = qT.shape
+        C = self.n_ctx
+        lam_o, kap_o = 1 - 1 / self.cfg.tau_io, 1 / self.cfg.tau_io
+        a_in = torch.addmm(bk_c, qT[:-1].reshape(-1, N), WkT_in).reshape(T - 1, B, C)
+        for t in range(T - 1):
+            a = torch.addcmul(a_in[t], lam_c, u_c[t]).addmm_(y_c[t], WkT_cc)
+            u_c[t + 1] = a
+            torch.sigmoid(a, out=y_c[t + 1])
+        ao = torch.addmm(self.b_o, y_c[:-1].reshape(-1, C), W_out.T)
+        if use_oo:
+            ao.addmm_(qT[:-1].reshape(-1, N), W_oo.T)
+        ao = ao.reshape(T - 1, B, N)
+        u_o = torch.zeros(T, B, N, dtype=qT.dtype)
+        if lam_o == 0:
+            u_o[1:] = ao
+        else:
+            for t in range(T - 1):
+                u_o[t + 1] = lam_o * u_o[t] + kap_o * ao[t]
+        y_o = torch.cat([qT[:1], self.softmax_groups(u_o[1:])], 0)
+        eps = 1e-12
+        kl = (mT * qT * (torch.log(qT + eps) - torch.log(y_o + eps))).sum()
+        err = mT * (y_o - qT)
+        mse = float((err**2).sum() / mT.sum().clamp_min(1))
+        g_o = err.clone()
+        if lam_o != 0:
+            for t in range(T - 2, 0, -1):
+                g_o[t] += lam_o * g_o[t + 1]
+        # dE/dy_c(t) through a_o(t), for t = 0 .. T-2, as one matmul
+        d_out = ((kap_o * g_o[1:]).reshape(-1, N) @ W_out).reshape(T - 1, B, C)
+        dy = y_c * (1 - y_c)
+        g_c = torch.empty(T, B, C, dtype=qT.dtype)
+        g_c[T - 1] = 0.0
+        for t in range(T - 2, -1, -1):
+            tmp = torch.addmm(d_out[t], g_c[t + 1], Wk_cc).mul_(dy[t])
+            g_c[t] = torch.addcmul(tmp, lam_c, g_c[t + 1])
+        return self._grads(actions, qT, y_c, g_c, g_o, kap_c, kap_o, use_oo, float(kl), mse)
+
+    def _grads(self, actions, x, y_c, g_c, g_o, kap_c, kap_o, use_oo, kl, mse):
+        T, B, N = x.shape
+        C = self.n_ctx
         g_c[:, :, self.mode_idx] = 0.0
         da_c = (kap_c * g_c[1:]).reshape(-1, C)                 # dE/da_c(t), t = 0 .. T-2
         da_o = (kap_o * g_o[1:]).reshape(-1, N)                 # dE/da_o(t)
@@ -300,4 +350,67 @@ class MTRNN(torch.nn.Module):
             "IS": torch.zeros_like(self.IS).index_add_(0, actions, g_c[0][:, self.is_idx]),
         }
         grads = {k: v / B for k, v in grads.items()}
-        return float(kl) / B, mse, grads
+        return kl / B, mse, grads
+
+    # -- planning and recognition: gradients of a loss on closed-loop imagery w.r.t. the IS ----
+    @torch.no_grad()
+    def closed_loop_is_grad(self, is_values: torch.Tensor, mode: torch.Tensor, x0: torch.Tensor,
+                            steps: int, loss_fn) -> tuple[torch.Tensor, torch.Tensor, dict]:
+        """Closed-loop imagery from IS rows (B, n_is) and the gradient of a loss on it with
+        respect to those rows only (weights frozen; Arie et al. 2011 Sec 2.2.5, Eq 9-10).
+
+        `loss_fn(y_o)` gets the imagery (T, B, N) and returns (loss (B,), dE/dy_o (T, B, N)).
+        Hand-written like `bptt` (several times faster than autograd here). Returns
+        (loss (B,), dE/dIS (B, n_is), history {"y_o": (B, T, N), "y_c": (B, T, C)})."""
+        dt = x0.dtype
+        B, N, C, T = x0.shape[0], self.n_io, self.n_ctx, steps
+        W_in, W_cc, W_out, W_oo = self.masked_weights()
+        use_oo = bool(self.m_oo.any())
+        lam_c, kap_c = (1 - 1 / self.tau_c).clone(), (1 / self.tau_c).clone()
+        lam_c[self.mode_idx], kap_c[self.mode_idx] = 1.0, 0.0
+        lam_o, kap_o = 1 - 1 / self.cfg.tau_io, 1 / self.cfg.tau_io
+        Wk_cc, Wk_in, bk_c = kap_c[:, None] * W_cc, kap_c[:, None] * W_in, kap_c * self.b_c
+        WkT_cc, WkT_in, WT_out = Wk_cc.T.contiguous(), Wk_in.T.contiguous(), W_out.T.contiguous()
+        u_c = torch.empty(T, B, C, dtype=dt)
+        y_c = torch.empty(T, B, C, dtype=dt)
+        u_o = torch.zeros(T, B, N, dtype=dt)
+        y_o = torch.empty(T, B, N, dtype=dt)
+        u_c[0] = self.initial_potential(is_values.to(dt), mode.to(dt))
+        torch.sigmoid(u_c[0], out=y_c[0])
+        y_o[0] = x0
+        for t in range(T - 1):
+            a = torch.addcmul(bk_c, lam_c, u_c[t]).addmm_(y_c[t], WkT_cc).addmm_(y_o[t], WkT_in)
+            u_c[t + 1] = a
+            torch.sigmoid(a, out=y_c[t + 1])
+            ao = torch.addmm(self.b_o, y_c[t], WT_out)
+            if use_oo:
+                ao.addmm_(y_o[t], W_oo.T)
+            u_o[t + 1] = ao if lam_o == 0 else lam_o * u_o[t] + kap_o * ao
+            y_o[t + 1] = self.softmax_groups(u_o[t + 1])
+        loss, dy_o = loss_fn(y_o)
+        dy = y_c * (1 - y_c)
+        g_c_next = torch.zeros(B, C, dtype=dt)
+        g_o_next = torch.zeros(B, N, dtype=dt)
+        for t in range(T - 1, -1, -1):
+            if t < T - 1:
+                da_o = kap_o * g_o_next
+                g_c = torch.addmm(da_o @ W_out, g_c_next, Wk_cc).mul_(dy[t])
+                g_c.addcmul_(lam_c, g_c_next)
+                g_c[:, self.mode_idx] = 0.0
+            else:
+                g_c = g_c_next
+            if t == 0:
+                break
+            v = dy_o[t].clone()                                   # dE/dy_o(t), then its input use
+            if t < T - 1:
+                v.addmm_(g_c_next, Wk_in)
+                if use_oo:
+                    v.addmm_(da_o, W_oo)
+            yv = y_o[t] * v
+            g_o = yv - y_o[t] * torch.cat(
+                [yv[:, a_:b_].sum(-1, keepdim=True).expand(-1, b_ - a_) for a_, b_ in self.bounds],
+                -1)
+            if lam_o != 0:
+                g_o += lam_o * g_o_next
+            g_c_next, g_o_next = g_c, g_o
+        return loss, g_c[:, self.is_idx], {"y_o": y_o.transpose(0, 1), "y_c": y_c.transpose(0, 1)}

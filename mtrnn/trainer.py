@@ -42,7 +42,10 @@ class OptimConfig:
 class LoopConfig:
     epochs: int = 1500
     open_ratio: float = 0.7        # share of the real input in the IO input (1: open loop)
-    target_mse: float = 0.000733   # the paper's figure; the epoch that reaches it is reported
+    # the paper's figure; the first epoch whose training MSE (with the open_ratio feedback)
+    # reaches it is reported. summary.json's `mse` is the paper's open-loop MSE after training.
+    target_mse: float = 0.000733
+    stop_at_target: bool = False   # end training at the first epoch with MSE <= target_mse
     checkpoint_every: int = 250
     log_every: int = 25
     threads: int = 0               # torch threads; 0 leaves torch's default
@@ -76,6 +79,27 @@ def build(demos: list[Demo], tpm_cfg: TPMConfig, model_cfg: MTRNNConfig, dtype=t
     clf = PrimitiveClassifier.from_demos(own, clf_cfg or ClassifierConfig())
     brain = Brain(maps, model, actions, clf, lengths, x0)
     return brain, batch
+
+
+def extend(brain: Brain, demos: list[Demo]) -> Brain:
+    """The same brain with an IS row for every action in `demos` it has not learned (Arie et al.
+    2011 Sec 3.2.2: training continues from the first model with the new sequences added). New
+    rows start at seeded random potentials; TPMs, weights and the classifier are kept."""
+    new = sorted({d.action for d in demos} - set(brain.actions))
+    if not new:
+        return brain
+    old = brain.model
+    actions = brain.actions + new
+    model = MTRNN(old.cfg, len(actions)).to(brain.dtype)
+    with torch.no_grad():
+        for (_, p), (_, q) in zip(model.named_parameters(), old.named_parameters(), strict=True):
+            if p.shape == q.shape:
+                p.copy_(q)
+        model.IS[:len(brain.actions)] = old.IS
+    lengths = dict(brain.lengths)
+    for a in new:
+        lengths[a] = int(round(np.mean([d.steps for d in demos if d.action == a])))
+    return Brain(brain.maps, model, actions, brain.classifier, lengths, brain.x0)
 
 
 def make_optimizer(named: list[tuple[str, torch.nn.Parameter]], cfg: OptimConfig,
@@ -142,11 +166,14 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
             raise TrainingDiverged(
                 f"epoch {epoch}: loss {loss:.4g} (first {first_loss:.4g}) diverged; lower "
                 f"optim.lr (now {optim_cfg.lr}) or set optim.clip (now {optim_cfg.clip})")
-        for p, n in zip(params, names, strict=True):
-            p.grad = grads[n]
-        if optim_cfg.clip > 0:
-            torch.nn.utils.clip_grad_norm_(params, optim_cfg.clip)
-        opt.step()
+        # the weights that reached the target are kept: no step after it
+        done = loop.stop_at_target and mse <= loop.target_mse
+        if not done:
+            for p, n in zip(params, names, strict=True):
+                p.grad = grads[n]
+            if optim_cfg.clip > 0:
+                torch.nn.utils.clip_grad_norm_(params, optim_cfg.clip)
+            opt.step()
         h["loss"].append(loss)
         h["mse"].append(mse)
         if h["epoch_at_target"] is None and mse <= loop.target_mse:
@@ -157,8 +184,10 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
             on_log(epoch, {"loss": loss, "mse": mse})
         bar.set_postfix(loss=f"{loss:.2f}", mse=f"{mse:.2e}", refresh=False)
         if on_checkpoint and ((epoch + 1) % loop.checkpoint_every == 0
-                              or epoch == loop.epochs - 1):
+                              or epoch == loop.epochs - 1 or done):
             on_checkpoint(epoch, opt, h)
+        if done:
+            break
     return h
 
 

@@ -15,9 +15,12 @@ Modes: in `self` mode the robot acts and the demonstrator's glove is parked at i
 `glove_target` (a world point) through a mocap-driven `connect` equality.
 
 Grasps (documented simplification of the paper's hands): the block is welded to the robot's left
-hand while *both* hands touch it (checked at the neck rate, within `touch_mm`) and released at
-the physics step in which either hand leaves it (beyond `release_mm`); the weld keeps the
-relative pose at the moment it switched on. The
+hand once *both* hands are within `grip_mm` of it (checked at the neck rate), and released at the
+physics step in which either hand has moved `release_mm` farther from it than the closest it came
+while gripping; the weld keeps the relative pose at the moment it switched on. The generous
+`grip_mm` stands in for the compliance of real fingers, so a hand a few millimetres short of a
+face still holds; releasing on opening (not at a fixed gap) keeps the welded hand from dragging
+the block away as both hands open. The
 demonstrator's one-handed grasp is switched by its script (`glove_grip=True`).
 
 Noise (off by default): Gaussian sensor noise on P and Vd (scaled units) and actuator noise on
@@ -64,8 +67,9 @@ class EnvConfig:
     obs_noise: float = 0.0
     act_noise: float = 0.0
     seed: int = 0
-    touch_mm: float = 2.0
-    release_mm: float = 5.0
+    touch_mm: float = 2.0       # the demonstrator's glove grips within this distance
+    grip_mm: float = 6.0        # the robot's two-handed grip engages within this distance
+    release_mm: float = 4.0     # ... and lets go once a hand opens this much
     neck: NeckPIDConfig = field(default_factory=NeckPIDConfig)
 
 
@@ -196,8 +200,11 @@ class Hoap3Env:
             mujoco.mj_step(m, d)
             # Release the two-handed weld the moment a hand leaves the block, so the hand the
             # block is welded to cannot drag it away when it opens first.
-            if d.eq_active[g] and self.hand_block_distances().max() > self.cfg.release_mm / 1000:
-                d.eq_active[g] = 0
+            if d.eq_active[g]:
+                dist = self.hand_block_distances()
+                np.minimum(self._grip_min, dist, out=self._grip_min)
+                if (dist - self._grip_min).max() > self.cfg.release_mm / 1000:
+                    d.eq_active[g] = 0
 
     def _track(self) -> None:
         self._classes = self.retina.classes(self.data)
@@ -212,9 +219,11 @@ class Hoap3Env:
 
     def _update_grasp(self) -> None:
         d = self.data
-        if (self.mode == "self" and not d.eq_active[self._grasp]
-                and self.hand_block_distances().max() < self.cfg.touch_mm / 1000):
-            self._weld_here(self._grasp)
+        if self.mode == "self" and not d.eq_active[self._grasp]:
+            dist = self.hand_block_distances()
+            if dist.max() < self.cfg.grip_mm / 1000:
+                self._grip_min = dist
+                self._weld_here(self._grasp)
 
     def _set_glove_grip(self, grip: bool) -> None:
         d = self.data

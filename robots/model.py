@@ -103,6 +103,10 @@ class SceneModel:
         return int(self.model.jnt_qposadr[self._jid("block")])
 
     @cached_property
+    def block_qvel(self) -> int:
+        return int(self.model.jnt_dofadr[self._jid("block")])
+
+    @cached_property
     def geom_class(self) -> np.ndarray:
         """Colour class of every geom id (OTHER for all but the hands, glove and block halves)."""
         cls = np.zeros(self.model.ngeom, dtype=np.int8)

@@ -22,7 +22,7 @@ def quick(epochs=20, **kw) -> TrainApp:
     return TrainApp(
         data=DataConfig(root=str(ROOT / "data/demos")),
         loop=LoopConfig(epochs=epochs, checkpoint_every=10, log_every=5),
-        eval=EvalConfig(is_map_n=4, execute=False), **kw)
+        eval=EvalConfig(is_map_n=4, execute=False, recognize=False), **kw)
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,84 @@
+"""Benchmarks of MTRNN training (issue: <= 15 ms per BPTT epoch at the paper's sizes; time to
+reach the paper's MSE 0.000733; peak memory <= 2 GiB).
+
+    python bench/bench_mtrnn.py [--epochs 1500]
+
+Prints ms per epoch of the hand-written BPTT at the paper's sizes (IO 280, fast 100, slow 50,
+the 18 shipped training sequences) for teacher forcing (open_ratio 1) and the shipped default
+(open_ratio 0.7), beside autograd through the same forward as the baseline measured in this
+run; then trains with the shipped defaults until MSE <= 0.000733 and prints the epochs and wall
+time it took, and the process's peak RSS.
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import sys
+import time
+from pathlib import Path
+
+import torch
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from mtrnn.brain import TPMConfig  # noqa: E402
+from mtrnn.model import MTRNNConfig  # noqa: E402
+from mtrnn.trainer import LoopConfig, OptimConfig, build, train_loop  # noqa: E402
+from robots.demos import load_demos  # noqa: E402
+
+
+def per_epoch(fn, n: int) -> float:
+    fn()
+    t = time.perf_counter()
+    for _ in range(n):
+        fn()
+    return (time.perf_counter() - t) / n * 1000
+
+
+def autograd_epoch(model, q, mask, actions, mode, r):
+    model.zero_grad()
+    state, x, ys = model.init_state(model.IS[actions], mode), q[:, 0], [q[:, 0]]
+    for t in range(q.shape[1] - 1):
+        state, y = model.step(state, x)
+        ys.append(y)
+        x = r * q[:, t + 1] + (1 - r) * y
+    y = torch.stack(ys, 1)
+    (mask * q * (torch.log(q + 1e-12) - torch.log(y + 1e-12))).sum().backward()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--epochs", type=int, default=3000, help="cap for the time-to-MSE run")
+    args = ap.parse_args()
+    demos = load_demos(ROOT / "data/demos", actions=("RK", "UK", "UL"))
+    brain, batch = build(demos, TPMConfig(), MTRNNConfig(), torch.float32)
+    m = brain.model
+    q, mask, mode = batch.q.float(), batch.mask.float(), batch.mode.float()
+    B, T, N = q.shape
+    print(f"paper sizes: IO {N}, fast {m.cfg.n_fast}, slow {m.cfg.n_slow}; {B} sequences "
+          f"x {T} steps; torch {torch.__version__}, {torch.get_num_threads()} threads")
+    base = per_epoch(lambda: autograd_epoch(m, q, mask, batch.actions, mode, 1.0), 5)
+    print(f"autograd baseline (open loop):     {base:7.1f} ms/epoch")
+    for r in (1.0, LoopConfig().open_ratio):
+        ms = per_epoch(lambda r=r: m.bptt(q, mask, batch.actions, mode, r), 20)
+        print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
+              f"({base / ms:.1f}x autograd; target <= 15 ms)")
+    brain, batch = build(demos, TPMConfig(), MTRNNConfig(), torch.float32)
+    loop = LoopConfig(epochs=args.epochs, checkpoint_every=10**9, stop_at_target=True)
+    t0 = time.perf_counter()
+    h = train_loop(brain, batch, OptimConfig(), loop)
+    wall = time.perf_counter() - t0
+    if h["epoch_at_target"] is None:
+        print(f"MSE {loop.target_mse} not reached in {args.epochs} epochs ({wall:.1f} s); "
+              f"best {min(h['mse']):.6f}")
+    else:
+        print(f"time to MSE <= {loop.target_mse}: {h['wall_s_at_target']:.1f} s "
+              f"({h['epoch_at_target'] + 1} epochs; target: train.py <= 60 s)")
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"peak RSS: {rss:.0f} MiB (target <= 2048 MiB)")
+
+
+if __name__ == "__main__":
+    main()

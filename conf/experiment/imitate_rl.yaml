@@ -1,0 +1,12 @@
+# @package _global_
+# Imitation of a novel composition (Arie et al. 2011 Sec 3.2.2, Fig 14): continue the RK/UK/UL
+# model of outputs/latest with the demonstrator's RL sequences added (never the robot's own RL),
+# then execute RL in self mode in the simulator.
+#   python train.py experiment=imitate_rl
+name: imitate_rl
+init_from: outputs/latest
+data:
+  actions: [RK, UK, UL, RL]
+  observe_only: [RL]
+loop:
+  epochs: 750

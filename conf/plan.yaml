@@ -1,0 +1,25 @@
+# python plan.py goal=left: search the intention (IS) that reaches a goal, imagine and execute it
+defaults:
+  - plan_schema
+  - goal: left
+  - model: mtrnn
+  - _self_
+
+name: plan
+checkpoint: outputs/latest
+execute: true
+offset_cm: 0.0
+planner:
+  starts: 32
+  iterations: 40
+  lr: 0.3
+  optim: adam
+iis:
+  enabled: true
+  n: 11
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${name}_${goal.name}
+  job:
+    chdir: false

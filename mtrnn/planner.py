@@ -1,0 +1,194 @@
+"""Goal-directed planning by initial-state search (Arie et al. 2011 Sec 2.2.5, 3.2.3).
+
+A goal is a distal sensory state (P, Vd, Vv) the simulator produces for it (`robots.goal`).
+From an initial state (IS potentials) the network imagines in self mode by closed loop; at
+every step t the distance to the goal is
+
+    d(t) = sum over modalities k of w_k * mean_i (x_k,i(t) - g_k,i)^2,  x_k = decoded y_k (Eq 2)
+
+and the step t* of minimum distance is the moment the plan reaches the goal. Its error d(t*) is
+back-propagated through the imagery to the IS only (weights frozen) and the IS updated. Many
+starts run as one batch. The paper used plain gradient descent, lr 0.2, 2000 iterations
+(`optim="sgd", lr=0.2, iterations=2000`); the default (Adam, lr 0.3, 40 iterations) finds the
+same plans in seconds. Converged starts are labelled by the primitive classifier and grouped
+into distinct plans; a start only counts as reaching the goal if its distance is within
+`tolerance` (0.01: the taught actions that do reach a goal end within ~0.007 of it, the others
+stay above ~0.03).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from mtrnn.brain import Brain
+
+MODALITIES = ("P", "Vd", "Vv")
+
+
+@dataclass
+class PlannerConfig:
+    starts: int = 32
+    iterations: int = 40
+    lr: float = 0.3
+    optim: str = "adam"        # adam | sgd (the paper: sgd, lr 0.2, 2000 iterations)
+    weights: dict[str, float] = field(default_factory=lambda: {"P": 1.0, "Vd": 1.0, "Vv": 1.0})
+    tolerance: float = 0.010   # a plan reaches the goal when its min distance is below this
+    min_step: int = 10         # the goal is looked for from this step of the imagery on
+    steps: int = 0             # imagery length; 0: the longest learned action
+    seed: int = 0
+
+    def validate(self) -> list[str]:
+        p = []
+        if self.starts < 1:
+            p.append(f"planner.starts must be >= 1, got {self.starts}")
+        if self.iterations < 0:
+            p.append(f"planner.iterations must be >= 0, got {self.iterations}")
+        if self.lr <= 0:
+            p.append(f"planner.lr must be > 0, got {self.lr}")
+        if self.optim not in ("adam", "sgd"):
+            p.append(f"planner.optim must be adam or sgd, got {self.optim!r}")
+        bad = set(self.weights) - set(MODALITIES)
+        if bad:
+            p.append(f"planner.weights has unknown modalities {sorted(bad)}; known {MODALITIES}")
+        return p
+
+
+def goal_distance(brain: Brain, y_o: torch.Tensor, goal: dict[str, torch.Tensor],
+                  weights: dict[str, float]) -> torch.Tensor:
+    """(B, T, N) imagery, goal sensor vectors {P, Vd, Vv} -> (B, T) distance per step.
+
+    Measured on the decoded sensors (Eq 2: x = sum_i y_i k_i), as the weighted sum over
+    modalities of the mean squared difference per component: our TPMs are sharp, so distances
+    between codes jump between ~0 and ~2 as soon as a sensor moves to the next node, which gives
+    the search no slope; decoded distances are smooth and in the sensors' own scaled units.
+    """
+    d, s = 0.0, 0
+    for k, n in zip(MODALITIES, brain.sizes, strict=True):
+        w = weights.get(k, 0.0)
+        if w:
+            ref = brain.maps[k].ref.to(y_o)
+            x = y_o[..., s:s + n] @ ref
+            d = d + w * ((x - goal[k].to(y_o)) ** 2).mean(-1)
+        s += n
+    return d
+
+
+def min_distance_loss(brain: Brain, goal: dict[str, torch.Tensor], weights: dict[str, float],
+                      min_step: int):
+    """loss_fn for `MTRNN.closed_loop_is_grad`: each imagery's distance at its own step of
+    minimum distance (from `min_step` on), and its gradient, which is nonzero at that step only."""
+    refs, s = [], 0
+    for k, n in zip(MODALITIES, brain.sizes, strict=True):
+        refs.append((k, s, n, brain.maps[k].ref))
+        s += n
+
+    def loss_fn(y_o: torch.Tensor):                      # (T, B, N)
+        T, B, _ = y_o.shape
+        dec = {k: y_o[..., a:a + n] @ ref.to(y_o) for k, a, n, ref in refs}
+        d = sum(weights.get(k, 0.0) * ((dec[k] - goal[k].to(y_o)) ** 2).mean(-1)
+                for k, *_ in refs)                       # (T, B)
+        best, t_star = d[min_step:].min(0)
+        t_star = t_star + min_step
+        grad = torch.zeros_like(y_o)
+        b = torch.arange(B)
+        for k, a, n, ref in refs:
+            w = weights.get(k, 0.0)
+            if w:
+                ref = ref.to(y_o)
+                diff = dec[k][t_star, b] - goal[k].to(y_o)     # (B, dim)
+                grad[t_star, b, a:a + n] = (2 * w / ref.shape[1]) * diff @ ref.T
+        return best, grad
+
+    return loss_fn
+
+
+def goal_of(obs) -> dict[str, torch.Tensor]:
+    """The goal sensor vectors of an observation (robots.env.Observation)."""
+    return {k: torch.as_tensor(np.asarray(getattr(obs, k)), dtype=torch.float64)
+            for k in MODALITIES}
+
+
+def random_starts(n: int, seed: int, n_is: int = 2) -> np.ndarray:
+    """n IS activations drawn uniformly in (0.02, 0.98)^n_is (seeded)."""
+    return np.random.default_rng(seed).uniform(0.02, 0.98, size=(n, n_is))
+
+
+def grid_starts(n: int = 11) -> np.ndarray:
+    """The IIS map's n x n starts: activations (i + 0.5) / n, IS unit 1 varying slowest."""
+    a = (np.arange(n) + 0.5) / n
+    A1, A2 = np.meshgrid(a, a, indexing="ij")
+    return np.stack([A1.ravel(), A2.ravel()], 1)
+
+
+def logit(a: np.ndarray) -> np.ndarray:
+    a = np.clip(a, 1e-4, 1 - 1e-4)
+    return np.log(a / (1 - a))
+
+
+def search(brain: Brain, goal: dict[str, torch.Tensor], cfg: PlannerConfig,
+           start_activations: np.ndarray | None = None) -> dict:
+    """Search IS from many starts at once. Returns per start: initial and final IS (potentials
+    and activations), min distance, step of min distance, label; and the distinct plans."""
+    problems = cfg.validate()
+    if problems:
+        raise ValueError("; ".join(problems))
+    t0 = time.perf_counter()
+    model = brain.model
+    dt = brain.dtype
+    if start_activations is None:
+        start_activations = random_starts(cfg.starts, cfg.seed, model.cfg.n_is)
+    z = torch.nn.Parameter(torch.tensor(logit(start_activations), dtype=dt))
+    B = z.shape[0]
+    steps = cfg.steps or max(brain.lengths.values())
+    mode = torch.ones(B, dtype=dt)
+    x0 = brain.x0.to(dt).expand(B, -1)
+    opt = (torch.optim.Adam([z], lr=cfg.lr) if cfg.optim == "adam"
+           else torch.optim.SGD([z], lr=cfg.lr))
+    loss_fn = min_distance_loss(brain, goal, cfg.weights, cfg.min_step)
+    history = []
+    for _ in range(cfg.iterations):
+        best, grad, _ = model.closed_loop_is_grad(z.detach(), mode, x0, steps, loss_fn)
+        z.grad = grad
+        opt.step()
+        history.append(best.cpu().numpy())
+    with torch.no_grad():
+        img = brain.imagine(z.detach(), mode=1.0, steps=steps)
+        d = goal_distance(brain, torch.as_tensor(img["y_o"], dtype=dt), goal,
+                          cfg.weights)[:, cfg.min_step:]
+        best, t_star = d.min(1)
+    labels = [brain.classifier(P) for P in img["P"]]
+    final = z.detach().cpu().numpy()
+    dist = best.cpu().numpy()
+    out = {
+        "start_activation": np.asarray(start_activations).tolist(),
+        "is": final.tolist(),
+        "is_activation": (1 / (1 + np.exp(-final))).tolist(),
+        "distance": dist.tolist(),
+        "t_star": (t_star + cfg.min_step).cpu().numpy().tolist(),
+        "labels": labels,
+        "reached": (dist <= cfg.tolerance).tolist(),
+        "history": np.asarray(history).tolist(),
+        "wall_s": time.perf_counter() - t0,
+    }
+    out["plans"] = distinct_plans(out)
+    return out
+
+
+def distinct_plans(res: dict) -> list[dict]:
+    """One plan per label among the starts that reached the goal: the closest start of each."""
+    plans = {}
+    for i, (lab, ok, d) in enumerate(zip(res["labels"], res["reached"], res["distance"],
+                                         strict=True)):
+        if not ok or lab == "X":
+            continue
+        if lab not in plans or d < plans[lab]["distance"]:
+            plans[lab] = {"label": lab, "is": res["is"][i], "distance": d,
+                          "t_star": res["t_star"][i], "start": i}
+    for p in plans.values():
+        p["starts"] = sum(1 for lab, ok in zip(res["labels"], res["reached"], strict=True)
+                          if ok and lab == p["label"])
+    return sorted(plans.values(), key=lambda p: p["distance"])

@@ -1,0 +1,50 @@
+"""Plan by searching the MTRNN's initial state for a goal, then enact each plan in MuJoCo.
+
+    python plan.py goal=left                      # loads outputs/latest
+    python plan.py goal=knocked_right checkpoint=outputs/2026-12-13/10-00-00_train
+    python plan.py goal=left planner.optim=sgd planner.lr=0.2 planner.iterations=2000  # paper
+
+Goals are conf/goal/*.yaml. Writes outputs/<date>/<time>_plan_<goal>/ (summary.json, tb/).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.config_store import ConfigStore
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from mtrnn.plan_app import PlanApp, run
+
+ROOT = Path(__file__).resolve().parent
+ConfigStore.instance().store(name="plan_schema", node=PlanApp)
+
+
+def check_goal(argv: list[str]) -> None:
+    """One line for an unknown goal, before Hydra's multi-line error."""
+    known = sorted(p.stem for p in (ROOT / "conf" / "goal").glob("*.yaml"))
+    for a in argv:
+        if a.startswith("goal="):
+            name = a.split("=", 1)[1]
+            if name not in known:
+                print(f"plan.py: error: unknown goal {name!r}; goals: {', '.join(known)}",
+                      file=sys.stderr)
+                sys.exit(2)
+
+
+@hydra.main(version_base=None, config_path="conf", config_name="plan")
+def main(cfg: DictConfig) -> None:
+    app: PlanApp = OmegaConf.to_object(cfg)
+    try:
+        run(app, Path(HydraConfig.get().runtime.output_dir))
+    except (ValueError, RuntimeError, KeyError) as e:  # goal, checkpoint or config problems
+        print(f"plan.py: error: {e}", file=sys.stderr)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    check_goal(sys.argv[1:])
+    main()

@@ -1,0 +1,60 @@
+"""Planning by initial-state search: the hand-written IS gradient, and the search finding the
+learned ways to a goal with the committed regression model (RK, UK, UL)."""
+
+from pathlib import Path
+
+import pytest
+import torch
+
+from mtrnn.model import MTRNN, MTRNNConfig
+from mtrnn.plan_app import load_brain
+from mtrnn.planner import PlannerConfig, goal_of, search
+from robots.goal import GoalConfig, goal_observation
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.parametrize("extra,tau_io", [([], 1.0), ([["io", "io"], ["slow", "io"]], 2.0)])
+def test_is_gradient_matches_autograd(extra, tau_io):
+    cfg = MTRNNConfig(io_groups=[5, 3, 4], n_fast=6, n_slow=5, init_scale=0.5, tau_io=tau_io)
+    cfg.connections += extra
+    m = MTRNN(cfg, 2).double()
+    B, T = 3, 8
+    g = torch.Generator().manual_seed(1)
+    x0 = torch.softmax(torch.randn(B, m.n_io, generator=g, dtype=torch.float64), -1)
+    c = torch.randn(T, B, m.n_io, generator=g, dtype=torch.float64)
+    z = torch.randn(B, 2, generator=g, dtype=torch.float64)
+    mode = torch.tensor([1.0, -1.0, 1.0], dtype=torch.float64)
+
+    def loss_fn(y):  # any smooth loss on the imagery
+        return (c * y).sum((0, 2)) ** 2, 2 * (c * y).sum((0, 2))[None, :, None] * c
+
+    loss, grad, _ = m.closed_loop_is_grad(z, mode, x0, T, loss_fn)
+    zz = z.clone().requires_grad_(True)
+    y = m.closed_loop(zz, mode, x0, T)["y_o"].transpose(0, 1)
+    ref = ((c * y).sum((0, 2)) ** 2)
+    ref.sum().backward()
+    torch.testing.assert_close(loss, ref.detach())
+    torch.testing.assert_close(grad, zz.grad, rtol=1e-7, atol=1e-10)
+
+
+@pytest.fixture(scope="module")
+def brain():
+    return load_brain(ROOT / "tests/data/regression")
+
+
+def test_knocked_over_goal_is_reached_by_the_knocking_actions(brain):
+    goal = goal_of(goal_observation(GoalConfig(name="knocked_right", block_x=0.12, block_y=-0.05,
+                                               yaw_deg=0, lying=True, success={"second": "K"})))
+    res = search(brain, goal, PlannerConfig(starts=16, iterations=60))
+    labels = {p["label"] for p in res["plans"]}
+    assert labels and labels <= {"RK", "UK"}
+    assert all(p["distance"] <= 0.015 for p in res["plans"])
+
+
+def test_unreachable_goal_is_not_reported_reached(brain):
+    goal = goal_of(goal_observation(GoalConfig(name="held_up", block_x=0.12, block_y=0.017,
+                                               yaw_deg=0, block_lift=0.1, hold=True)))
+    res = search(brain, goal, PlannerConfig(starts=16, iterations=60))
+    assert res["plans"] == []
+    assert not any(res["reached"]) and min(res["distance"]) > 0.015

@@ -1,0 +1,77 @@
+"""Trained primitives regenerate (issue 3).
+
+The committed checkpoint tests/data/regression/ is the shipped default model, made by our own
+train.py (regenerate with `python tests/make_regression_checkpoint.py`). Closed-loop imagery from
+each learned IS, with no sensory input at all, must reproduce the robot's own teaching sequence
+of that action (object at offset 0) in decoded arm posture P at every step, and the primitive
+classifier must name the action. Tolerances are in scaled joint units ([0, 1] over each joint's
+range; 0.01 is about 1.5 deg on the shoulder), set with margin above what the shipped model
+achieves (printed on failure).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mtrnn.app import DataConfig, EvalConfig, TrainApp, run
+from mtrnn.brain import Brain
+from mtrnn.trainer import LoopConfig
+from robots.demos import load_demos
+
+ROOT = Path(__file__).resolve().parent.parent
+CKPT = ROOT / "tests" / "data" / "regression" / "checkpoint"
+MAX_STEP_ERR = 0.15    # worst joint, worst step
+MEAN_ERR = 0.03        # mean over joints and steps
+
+
+@pytest.fixture(scope="module")
+def brain():
+    return Brain.load(CKPT)[0]
+
+
+@pytest.fixture(scope="module")
+def teaching():
+    return {d.action: d for d in load_demos(ROOT / "data/demos", modes=("self",))
+            if d.offset_cm == 0}
+
+
+@pytest.mark.parametrize("action", ["RK", "UK", "UL"])
+def test_imagery_regenerates_the_teaching_sequence(brain, teaching, action):
+    d = teaching[action]
+    img = brain.imagine(brain.is_of(action)[None], steps=d.steps)["P"][0]
+    err = np.abs(img - d.P)
+    assert err.max(1).max() <= MAX_STEP_ERR, f"worst step error {err.max():.3f}"
+    assert err.mean() <= MEAN_ERR, f"mean error {err.mean():.4f}"
+    assert brain.classifier(img) == action
+
+
+def test_the_novel_action_is_not_regenerated(brain, teaching):
+    """RL was never trained: no learned IS imagines it, and the checkpoint refuses to name one."""
+    with pytest.raises(KeyError, match="not learned"):
+        brain.is_of("RL")
+    labels = [brain.classifier(brain.imagine(brain.is_of(a)[None])["P"][0])
+              for a in brain.actions]
+    assert "RL" not in labels
+
+
+def test_training_from_scratch_reaches_the_stated_mse(tmp_path):
+    """300 epochs of the shipped defaults (about 20-30 s on a 2-core CI machine) reach
+    MSE <= 0.0016 (measured 0.00127); the full default run reaches the paper's 0.000733."""
+    cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
+                   loop=LoopConfig(epochs=300, checkpoint_every=300),
+                   eval=EvalConfig(is_map_n=3, execute=False, recognize=False))
+    summary = run(cfg, tmp_path / "run", log=lambda *_: None)
+    assert summary["mse"] <= 0.0016
+    assert summary["epochs"] == 300
+
+
+@pytest.mark.slow
+def test_default_training_reaches_the_papers_mse(tmp_path):
+    """The shipped defaults (1500 epochs, ~2-3 min here) end below the paper's 0.000733 in the
+    paper's open-loop MSE (measured 0.00041)."""
+    cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
+                   eval=EvalConfig(is_map_n=3, execute=False, recognize=False))
+    summary = run(cfg, tmp_path / "run", log=lambda *_: None)
+    assert summary["mse"] <= 0.000733
+    assert summary["epoch_at_target"] is not None
