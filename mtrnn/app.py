@@ -167,7 +167,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
                     "topographic_error": brain.maps[k].topographic_error(x)}
                 for k, x in _tpm_data(demos).items()},
     }
-    summary.update(evaluate(brain, demos, cfg.eval, writer, log))
+    summary.update(evaluate(brain, demos, cfg.eval, writer, run_dir, log))
     writer.add_hparams({"lr": cfg.optim.lr, "optim": cfg.optim.name, "epochs": cfg.loop.epochs,
                         "open_ratio": cfg.loop.open_ratio, "seed": cfg.seed},
                        {"hparam/mse": mse, "hparam/is_map_x": summary["is_map"]["share"]["X"]},
@@ -190,17 +190,17 @@ def _tpm_data(demos) -> dict:
             for k in MODALITIES}
 
 
-def evaluate(brain: Brain, demos, ev: EvalConfig, writer, log=print) -> dict:
+def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) -> dict:
     from mtrnn.execute import format_table, success_table
-    from mtrnn.figures import retina_strip, time_courses
+    from mtrnn.figures import log_figure, retina_strip, time_courses
     from mtrnn.ismap import figure, is_map
 
     out = {}
     m = is_map(brain, ev.is_map_n)
     out["is_map"] = {"n": m["n"], "share": m["share"]}
     log("IS map shares: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in m["share"].items()))
-    writer.add_figure("is_map", figure(m), 0)
-    writer.add_figure("time_courses", time_courses(brain, demos), 0)
+    log_figure(writer, "is_map", figure(m), run_dir)
+    log_figure(writer, "time_courses", time_courses(brain, demos), run_dir)
     labels = {}
     for a in brain.actions:
         img = brain.imagine(brain.is_of(a)[None], steps=brain.lengths[a])

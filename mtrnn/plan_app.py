@@ -17,6 +17,7 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain
+from mtrnn.figures import log_figure
 from mtrnn.model import MTRNNConfig
 from mtrnn.planner import PlannerConfig, goal_distance, goal_of, grid_starts, search
 from robots.goal import GoalConfig, goal_observation, reached
@@ -99,9 +100,9 @@ def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
                               "wall_s": iis["wall_s"]}
         log(f"IIS map ({cfg.iis.n}x{cfg.iis.n} starts, {iis['wall_s']:.1f} s): "
             + ", ".join(f"{k} {100 * v:.1f}%" for k, v in share.items()))
-        writer.add_figure("iis_map", iis_figure(cells, cfg.iis.n, cfg.goal.name), 0)
+        log_figure(writer, "iis_map", iis_figure(cells, cfg.iis.n, cfg.goal.name), run_dir)
     for p in plans:
-        writer.add_figure(f"imagery/{p['label']}", plan_figure(brain, p, goal, cfg), 0)
+        log_figure(writer, f"imagery/{p['label']}", plan_figure(brain, p, goal, cfg), run_dir)
     writer.close()
     summary["wall_s"] = time.perf_counter() - t0
     run_dir.mkdir(parents=True, exist_ok=True)

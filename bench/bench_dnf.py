@@ -1,0 +1,59 @@
+"""Benchmarks of the DNF library (issue: 100 fields of 100 neurons >= 15,000 Euler steps/s on
+one core, the fastest public DNF code, in C++, doing ~7,900; one step of the joint-action
+architecture <= 200 us).
+
+    python bench/bench_dnf.py
+
+Prints steps/s of 100 stacked 100-neuron fields sharing a kernel (one GEMM a step) and with a
+kernel each (a batched product), beside one field stepped 100 times as the baseline measured in
+the same run; then the time of one step of conf/dnf/joint_action.yaml.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import torch
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from dnf import Architecture, ArchitectureConfig, FieldConfig, KernelConfig, load  # noqa: E402
+
+
+def rate(arch: Architecture, n: int) -> float:
+    arch.run(20, record=False)
+    t = time.perf_counter()
+    arch.run(n, record=False)
+    return n / (time.perf_counter() - t)
+
+
+def main() -> None:
+    torch.set_num_threads(1)
+    k = KernelConfig(A=3.0, sigma=3.0, w_inhib=0.8)
+    shared = Architecture(ArchitectureConfig(fields=[
+        FieldConfig(name=f"f{i}", size=100, tau=10, populations=["a", "b"], kernel=k)
+        for i in range(100)]))
+    own = Architecture(ArchitectureConfig(fields=[
+        FieldConfig(name=f"f{i}", size=100, tau=10, populations=["a", "b"],
+                    kernel=KernelConfig(A=3.0, sigma=2.0 + i / 50, w_inhib=0.8))
+        for i in range(100)]))
+    single = Architecture(ArchitectureConfig(fields=[FieldConfig(name="f", size=100, tau=10,
+                                                                 kernel=k)]))
+    r1 = rate(single, 3000)
+    print(f"baseline, 1 field x 100 neurons:           {r1:9.0f} steps/s "
+          f"(= {r1 / 100:.0f} steps/s of 100 fields stepped one by one)")
+    for name, a in (("shared kernel", shared), ("a kernel per field", own)):
+        r = rate(a, 3000)
+        print(f"100 fields x 100 neurons, {name:18s} {r:9.0f} steps/s  ({r / (r1 / 100):.0f}x "
+              f"one by one; target >= 15,000; C++ reference ~7,900)")
+    ja = Architecture(load(ROOT / "conf" / "dnf" / "joint_action.yaml"))
+    r = rate(ja, 3000)
+    print(f"joint-action architecture ({len(ja.cfg.fields)} fields, {ja.N} neurons, "
+          f"{len(ja.pops)} populations): {1e6 / r:.0f} us per step (target <= 200 us)")
+
+
+if __name__ == "__main__":
+    main()

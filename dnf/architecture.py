@@ -1,0 +1,225 @@
+"""Many Amari fields stepped together (paper 000 Eq 1-3, 10-11; 001 Eq 1-4).
+
+Each field obeys, by Euler steps of dt,
+
+    tau du/dt = -u + h + S_ext + S_coupling + sum_x' w(x - x') f(u(x'))  (+ noise)
+
+with f the sigmoid 1 / (1 + exp(-beta (u - threshold))) or Amari's step. Fields of the same
+size are stacked into one (F, n) tensor per bank, so the lateral interaction of a bank is one
+matrix product (one GEMM when its fields share a kernel, a batched one otherwise). Couplings
+are a single (neurons x populations) matrix applied to the vector of which populations are
+suprathreshold (the source's gate g_j of 000 Eq 10). `run` returns the whole history; every
+reading (winners, bumps) is a function of it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from dnf.config import ArchitectureConfig, ArchitectureError
+
+
+@dataclass
+class _Bank:
+    fields: list[int]          # indices into cfg.fields
+    n: int
+    offset: int                # first neuron in the flat state
+    kernel: torch.Tensor       # (n, n) shared, or (F, n, n)
+    shared: bool
+
+
+class Architecture:
+    def __init__(self, cfg: ArchitectureConfig, seed: int = 0, dtype=torch.float32):
+        cfg.check()
+        self.cfg, self.dtype = cfg, dtype
+        self.gen = torch.Generator().manual_seed(seed)
+        order = sorted(range(len(cfg.fields)), key=lambda i: cfg.fields[i].size)
+        self.banks: list[_Bank] = []
+        self.slices: dict[str, slice] = {}
+        off = 0
+        by_size: dict[int, list[int]] = {}
+        for i in order:
+            by_size.setdefault(cfg.fields[i].size, []).append(i)
+        for n, idx in by_size.items():
+            kernels = [cfg.fields[i].kernel for i in idx]
+            shared = all(k == kernels[0] for k in kernels)
+            mats = [torch.as_tensor(k.matrix(n), dtype=dtype) for k in
+                    (kernels[:1] if shared else kernels)]
+            K = mats[0] if shared else torch.stack(mats)
+            self.banks.append(_Bank(idx, n, off, K.contiguous(), shared))
+            for j, i in enumerate(idx):
+                self.slices[cfg.fields[i].name] = slice(off + j * n, off + (j + 1) * n)
+            off += len(idx) * n
+        self.N = off
+
+        def per_neuron(attr):
+            v = torch.empty(self.N, dtype=dtype)
+            for f in cfg.fields:
+                v[self.slices[f.name]] = float(getattr(f, attr))
+            return v
+
+        self.h0 = per_neuron("h")
+        self.rate = per_neuron("tau").reciprocal_() * cfg.dt
+        self.beta = per_neuron("beta")
+        self.thr = per_neuron("threshold")
+        self.noise_amp = per_neuron("noise") * np.sqrt(cfg.dt) * per_neuron("tau").reciprocal()
+        self.step_out = torch.zeros(self.N, dtype=torch.bool)
+        for f in cfg.fields:
+            if f.output == "step":
+                self.step_out[self.slices[f.name]] = True
+        self.any_step = bool(self.step_out.any())
+        self.any_noise = bool(self.noise_amp.any())
+        # populations: flat index, window of neurons, gate threshold
+        self.pops: list[str] = []
+        windows = []
+        for f in cfg.fields:
+            s = self.slices[f.name]
+            P = len(f.populations)
+            for p in f.populations:
+                c = f.centre(p)
+                half = max(0.5, f.size / (2 * P))
+                lo, hi = int(np.floor(c - half + 0.5)), int(np.ceil(c + half - 0.5))
+                windows.append([s.start + j for j in range(max(lo, 0), min(hi, f.size))])
+                self.pops.append(f"{f.name}.{p}")
+        width = max((len(w) for w in windows), default=1)
+        self.pop_idx = torch.tensor([w + [w[len(w) // 2]] * (width - len(w)) for w in windows],
+                                    dtype=torch.long).reshape(len(windows), width)
+        self.pop_thr = torch.stack([self.thr[w[0]] for w in windows]) if windows else \
+            torch.zeros(0, dtype=dtype)
+        self.pop_of = {p: i for i, p in enumerate(self.pops)}
+        # couplings: S_c = C @ g over the populations that are a connection's source
+        self.sources = sorted({self.pop_of[c.source] for c in cfg.connections})
+        col = {p: j for j, p in enumerate(self.sources)}
+        C = torch.zeros(self.N, len(self.sources), dtype=dtype)
+        for c in cfg.connections:
+            C[:, col[self.pop_of[c.source]]] += c.weight * self.profile(c.target)
+        self.C = C
+        self.src_idx = self.pop_idx[self.sources] if self.sources else None
+        self.src_thr = self.pop_thr[self.sources] if self.sources else None
+        self.forget = [(f, self.slices[f.name]) for f in cfg.fields if f.forget is not None]
+        self.reset()
+
+    # -- inputs ------------------------------------------------------------------------------
+    def profile(self, target: str, amplitude: float = 1.0, sigma: float | None = None,
+                ) -> torch.Tensor:
+        """Flat (N,) Gaussian input of `amplitude` at population FIELD.pop (scaled by the
+        field's k), or at a neuron position FIELD@x."""
+        fname, _, pop = target.replace("@", ".").partition(".")
+        if fname not in self.slices:
+            raise ArchitectureError(f"input target {target!r}: unknown field {fname!r}")
+        f = self.cfg.field(fname)
+        if "@" in target:
+            c = float(pop)
+        elif pop in f.populations:
+            c = f.centre(pop)
+        else:
+            raise ArchitectureError(f"input target {target!r}: unknown population {pop!r} of "
+                                    f"{fname} (has {f.populations})")
+        x = torch.arange(f.size, dtype=self.dtype) + 0.5
+        sig = f.pop_sigma if sigma is None else sigma
+        out = torch.zeros(self.N, dtype=self.dtype)
+        out[self.slices[fname]] = amplitude * f.k * torch.exp(-(x - c) ** 2 / (2 * sig**2))
+        return out
+
+    def set_input(self, name: str, target: str | None, amplitude: float = 0.0,
+                  sigma: float | None = None) -> None:
+        """Named external input (switch it off with amplitude 0 or target None)."""
+        if target is None or amplitude == 0:
+            self.inputs.pop(name, None)
+        else:
+            self.inputs[name] = self.profile(target, amplitude, sigma)
+        self.S_ext = sum(self.inputs.values()) if self.inputs else \
+            torch.zeros(self.N, dtype=self.dtype)
+        self._drive = self.h + self.S_ext
+
+    # -- dynamics ----------------------------------------------------------------------------
+    def reset(self) -> None:
+        self.u = self.h0.clone()
+        self.h = self.h0.clone()
+        self.inputs: dict[str, torch.Tensor] = {}
+        self.S_ext = torch.zeros(self.N, dtype=self.dtype)
+        self.t = 0.0
+        # preallocated buffers and their per-bank views: a step allocates nothing
+        self._f = torch.empty(self.N, dtype=self.dtype)
+        self._lat = torch.empty(self.N, dtype=self.dtype)
+        self._bthr = -self.beta * self.thr
+        self._decay = 1 - self.rate
+        self._views = []
+        for b in self.banks:
+            F, a = len(b.fields), b.offset
+            fb = self._f[a:a + F * b.n].view(F, b.n)
+            out = self._lat[a:a + F * b.n].view(F, b.n)
+            self._views.append((b, fb if b.shared else fb.unsqueeze(1),
+                                out if b.shared else out.unsqueeze(1)))
+        self._drive = self.h + self.S_ext
+
+    def output(self, u: torch.Tensor) -> torch.Tensor:
+        f = torch.addcmul(self._bthr, u, self.beta).sigmoid_()
+        if self.any_step:
+            f = torch.where(self.step_out, (u > self.thr).to(u.dtype), f)
+        return f
+
+    def gates(self) -> torch.Tensor:
+        """g_j: which populations are suprathreshold now (their peak u above threshold)."""
+        return (self.u[self.pop_idx].amax(-1) > self.pop_thr).to(self.dtype)
+
+    def step(self) -> None:
+        u, lat = self.u, self._lat
+        torch.addcmul(self._bthr, u, self.beta, out=self._f).sigmoid_()
+        if self.any_step:
+            torch.where(self.step_out, (u > self.thr).to(u.dtype), self._f, out=self._f)
+        for b, fb, out in self._views:
+            if b.shared:
+                torch.mm(fb, b.kernel, out=out)
+            else:
+                torch.bmm(fb, b.kernel, out=out)
+        lat.add_(self._drive)
+        if self.sources:
+            g = (u[self.src_idx].amax(-1) > self.src_thr).to(self.dtype)
+            lat.addmv_(self.C, g)
+        u.mul_(self._decay).addcmul_(lat, self.rate)   # u + dt/tau (-u + drive + lateral)
+        if self.any_noise:
+            u.addcmul_(torch.randn(self.N, generator=self.gen, dtype=self.dtype), self.noise_amp)
+        if self.forget:
+            for fc, s in self.forget:
+                bump = bool((u[s] > fc.threshold).any())
+                fg = fc.forget
+                target, r = (fg.h_mono, fg.r_forget) if bump else (fc.h, fg.r_restore)
+                self.h[s] += self.cfg.dt * r * (target - self.h[s])
+            torch.add(self.h, self.S_ext, out=self._drive)
+        self.t += self.cfg.dt
+
+    def run(self, steps: int, record: bool = True) -> dict[str, np.ndarray]:
+        """Advance `steps` Euler steps; returns {field: (steps, size)} of u (the history)."""
+        hist = torch.empty(steps, self.N, dtype=self.dtype) if record else None
+        for k in range(steps):
+            self.step()
+            if record:
+                hist[k] = self.u
+        if not record:
+            return {}
+        return {name: hist[:, s].numpy().copy() for name, s in self.slices.items()}
+
+    # -- readings ----------------------------------------------------------------------------
+    def field_u(self, name: str) -> np.ndarray:
+        return self.u[self.slices[name]].numpy().copy()
+
+    def active(self, field: str) -> list[str]:
+        """The populations of `field` that are suprathreshold now."""
+        g = self.gates()
+        return [p.split(".")[1] for p in self.pops if p.startswith(field + ".")
+                and g[self.pop_of[p]] > 0]
+
+    def winner(self, field: str) -> str | None:
+        """The most active suprathreshold population of a decision field, or None."""
+        best, val = None, -np.inf
+        peaks = self.u[self.pop_idx].amax(-1)
+        for p in self.pops:
+            if p.startswith(field + "."):
+                i = self.pop_of[p]
+                if peaks[i] > self.pop_thr[i] and peaks[i] > val:
+                    best, val = p.split(".")[1], float(peaks[i])
+        return best

@@ -1,0 +1,186 @@
+"""Declarative DNF architectures: fields, populations, connections, external inputs (YAML).
+
+Naming follows the DNF toolkits (cedar, dft): a field element has a `size` (neurons), a time
+scale `tau`, a resting level `h` (negative: the papers' global inhibition h > 0 is -h here), an
+output sigmoid slope `beta` and `threshold`, and a lateral-interaction `kernel`. Populations are
+named points spread evenly along their field (centre of population i of P: (i + 0.5) size / P).
+Connections are declared from source to target, `source: FIELD.pop`, `target: FIELD.pop`, with
+a `weight` a_mj: while the source population is suprathreshold, the target gets a Gaussian input
+of amplitude weight x the target field's `k` at the target population (paper 000 Eq 10, 001
+Eq 4). `validate()` collects every problem into one message.
+
+    fields:
+      - {name: AOL, size: 60, tau: 10, h: -3, populations: [above, side], kernel: {A: 4}}
+    connections:
+      - {source: AOL.above, target: IL.nut, weight: 1.0}
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from dnf.kernel import KernelConfig
+
+
+class ArchitectureError(ValueError):
+    pass
+
+
+@dataclass
+class ForgetConfig:
+    """Memory that forgets by adapting the resting level (000 Eq 11, Bicho et al. 2000): while
+    the field holds a bump h relaxes at rate `r_forget` to `h_mono` (mono-stable: the bump
+    decays), otherwise at rate `r_restore` back to the field's bistable h."""
+    h_mono: float = -8.0
+    r_forget: float = 0.0
+    r_restore: float = 0.05
+
+
+@dataclass
+class FieldConfig:
+    name: str = ""
+    size: int = 60
+    tau: float = 10.0
+    h: float = -3.0
+    beta: float = 4.0
+    threshold: float = 0.0
+    output: str = "sigmoid"        # sigmoid | step (Amari's Heaviside)
+    kernel: KernelConfig = field(default_factory=KernelConfig)
+    k: float = 1.0                 # scale of all coupling input into this field (000 Eq 10)
+    pop_sigma: float = 3.0         # width of the Gaussian input at a population (neurons)
+    noise: float = 0.0             # std of the white noise on du (per sqrt(time))
+    populations: list[str] = field(default_factory=list)
+    forget: ForgetConfig | None = None
+
+    def centre(self, pop: str) -> float:
+        i = self.populations.index(pop)
+        return (i + 0.5) * self.size / len(self.populations)
+
+
+@dataclass
+class ConnectionConfig:
+    source: str = ""
+    target: str = ""
+    weight: float = 1.0
+
+
+@dataclass
+class ArchitectureConfig:
+    name: str = ""
+    dt: float = 1.0
+    fields: list[FieldConfig] = field(default_factory=list)
+    connections: list[ConnectionConfig] = field(default_factory=list)
+
+    def field(self, name: str) -> FieldConfig:
+        for f in self.fields:
+            if f.name == name:
+                return f
+        raise KeyError(name)
+
+    def validate(self) -> list[str]:
+        p = []
+        names = [f.name for f in self.fields]
+        for n in sorted({n for n in names if names.count(n) > 1}):
+            p.append(f"duplicate field name {n!r}")
+        if self.dt <= 0:
+            p.append(f"dt must be > 0, got {self.dt}")
+        for f in self.fields:
+            w = f"field {f.name or '<unnamed>'}"
+            if not f.name or "." in f.name:
+                p.append(f"{w}: a field needs a name without dots")
+            if f.tau <= 0:
+                p.append(f"{w}: tau must be > 0, got {f.tau}")
+            if f.size < 1:
+                p.append(f"{w}: size must be >= 1, got {f.size}")
+            if f.output not in ("sigmoid", "step"):
+                p.append(f"{w}: output must be sigmoid or step, got {f.output!r}")
+            if f.tau > 0 and self.dt > f.tau:
+                p.append(f"{w}: dt {self.dt} exceeds tau {f.tau} (Euler would be unstable)")
+            for n in sorted({n for n in f.populations if f.populations.count(n) > 1}):
+                p.append(f"{w}: duplicate population {n!r}")
+            if len(f.populations) > f.size:
+                p.append(f"{w}: {len(f.populations)} populations do not fit in {f.size} neurons")
+            p += f.kernel.validate(w)
+        for i, c in enumerate(self.connections):
+            for end in ("source", "target"):
+                ref = getattr(c, end)
+                problem = self.resolve_problem(ref)
+                if problem:
+                    p.append(f"connection {i} ({c.source} -> {c.target}): {end} {problem}")
+        return p
+
+    def resolve_problem(self, ref: str) -> str | None:
+        if not isinstance(ref, str) or ref.count(".") != 1:
+            return f"{ref!r} must be FIELD.population"
+        fname, pop = ref.split(".")
+        try:
+            f = self.field(fname)
+        except KeyError:
+            return f"{ref!r}: unknown field {fname!r}"
+        if pop not in f.populations:
+            return f"{ref!r}: unknown population {pop!r} of {fname} (has {f.populations})"
+        return None
+
+    def check(self) -> ArchitectureConfig:
+        problems = self.validate()
+        if problems:
+            raise ArchitectureError(f"architecture {self.name or '<unnamed>'}: "
+                                    + "; ".join(problems))
+        return self
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def from_dict(d: dict, name: str = "") -> ArchitectureConfig:
+    """Build (and validate) an architecture from plain data; unknown keys are errors too."""
+    problems = []
+
+    def make(cls, data, where):
+        if not isinstance(data, dict):
+            problems.append(f"{where}: expected a mapping, got {type(data).__name__}")
+            return cls()
+        known = set(cls.__dataclass_fields__)
+        bad = sorted(set(data) - known)
+        if bad:
+            problems.append(f"{where}: unknown keys {bad}; known {sorted(known)}")
+        kw = {k: v for k, v in data.items() if k in known}
+        if cls is FieldConfig:
+            if "kernel" in kw:
+                kw["kernel"] = make(KernelConfig, kw["kernel"], f"{where}.kernel")
+            if kw.get("forget") is not None:
+                kw["forget"] = make(ForgetConfig, kw["forget"], f"{where}.forget")
+            kw["populations"] = list(kw.get("populations", []))
+        try:
+            return cls(**kw)
+        except TypeError as e:
+            problems.append(f"{where}: {e}")
+            return cls()
+
+    top = make(ArchitectureConfig, {k: v for k, v in d.items()
+                                    if k not in ("fields", "connections")}, "architecture")
+    top.name = top.name or name
+    top.fields = [make(FieldConfig, f, f"fields[{i}]") for i, f in enumerate(d.get("fields", []))]
+    top.connections = [make(ConnectionConfig, c, f"connections[{i}]")
+                       for i, c in enumerate(d.get("connections", []))]
+    if problems:
+        raise ArchitectureError(f"architecture {top.name or '<unnamed>'}: " + "; ".join(problems))
+    return top.check()
+
+
+def load(path: str | Path) -> ArchitectureConfig:
+    """Read and validate a YAML architecture (e.g. conf/dnf/joint_action.yaml)."""
+    import yaml
+
+    path = Path(path)
+    try:
+        d = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise ArchitectureError(f"{path}: cannot read ({e})") from e
+    if not isinstance(d, dict):
+        raise ArchitectureError(f"{path}: expected a mapping at the top")
+    try:
+        return from_dict(d, name=path.stem)
+    except ArchitectureError as e:
+        raise ArchitectureError(f"{path}: {e}") from e

@@ -1,0 +1,104 @@
+"""Lateral-interaction kernels of Amari fields (Erlhagen & Bicho 2006/2014, paper 000 Eq 2).
+
+A kernel is a function w(d) of the distance d between two neurons (in neurons, i.e. grid
+steps); `matrix(n)` turns it into the (n, n) interaction matrix of a field of n neurons, so the
+lateral input is f(u) @ W (the integral of Eq 1 as a sum over neurons, dx = 1).
+
+- `gauss_global`: A exp(-d^2 / 2 sigma^2) - w_inhib  (000 Eq 2: local excitation, constant
+  global inhibition: one winner, a decision field);
+- `mexican_hat`: A exp(-d^2 / 2 sigma^2) - A_inh exp(-d^2 / 2 sigma_inh^2) - w_inhib;
+- any kernel with `cutoff`: w = 0 beyond that distance (limited range, so separate bumps do not
+  compete: multi-bump working memory, 000 Sec 3, OML and CSGL).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import erf, pi, sqrt
+
+import numpy as np
+
+KINDS = ("gauss_global", "mexican_hat")
+
+
+@dataclass(frozen=True)
+class KernelConfig:
+    kind: str = "gauss_global"
+    A: float = 4.0              # excitation amplitude
+    sigma: float = 3.0          # excitation width (neurons)
+    w_inhib: float = 0.5        # constant (global) inhibition
+    A_inh: float = 0.0          # mexican_hat: inhibitory Gaussian amplitude
+    sigma_inh: float = 10.0     # mexican_hat: its width
+    cutoff: float = 0.0         # > 0: no interaction beyond this distance (neurons)
+
+    def validate(self, where: str) -> list[str]:
+        p = []
+        if self.kind not in KINDS:
+            p.append(f"{where}: kernel kind {self.kind!r} unknown; known {KINDS}")
+        if self.sigma <= 0 or (self.kind == "mexican_hat" and self.sigma_inh <= 0):
+            p.append(f"{where}: kernel widths must be > 0")
+        if self.cutoff < 0:
+            p.append(f"{where}: kernel cutoff must be >= 0")
+        return p
+
+    def w(self, d: np.ndarray) -> np.ndarray:
+        d = np.asarray(d, float)
+        w = self.A * np.exp(-d**2 / (2 * self.sigma**2)) - self.w_inhib
+        if self.kind == "mexican_hat":
+            w = w - self.A_inh * np.exp(-d**2 / (2 * self.sigma_inh**2))
+        if self.cutoff > 0:
+            w = np.where(np.abs(d) <= self.cutoff, w, 0.0)
+        return w
+
+    def matrix(self, n: int) -> np.ndarray:
+        i = np.arange(n)
+        return self.w(i[:, None] - i[None, :])
+
+    def W_integral(self, a: float) -> float:
+        """Amari's W(a) = integral_0^a w(x) dx (000 Eq 5), for gauss_global without cutoff."""
+        if self.kind != "gauss_global" or self.cutoff:
+            raise ValueError("W_integral is closed-form for gauss_global without cutoff only")
+        return self.A * self.sigma * sqrt(pi / 2) * erf(a / (self.sigma * sqrt(2))) \
+            - self.w_inhib * a
+
+    def W_max(self) -> tuple[float, float]:
+        """(W_m, argmax): W's maximum over a > 0, where w(a) = 0 (000 Eq 9)."""
+        if self.w_inhib <= 0:
+            return float("inf"), float("inf")
+        a = self.sigma * sqrt(2 * np.log(self.A / self.w_inhib)) if self.A > self.w_inhib else 0.0
+        return self.W_integral(a), a
+
+    def bump_widths(self, h_paper: float, s: float = 0.0) -> list[float]:
+        """Widths a with W(a) = h_paper - s (000 Eq 8 for a flat input s; h_paper = -h > 0):
+        Amari's two solutions a1 < a2 when W_m > h, of which a2 is the stable bump."""
+        wm, am = self.W_max()
+        target = h_paper - s
+        if target > wm:
+            return []
+        out = []
+        for lo, hi in ((0.0, am), (am, 50 * self.sigma + am)):
+            flo, fhi = self.W_integral(lo) - target, self.W_integral(hi) - target
+            if flo * fhi > 0:
+                continue
+            for _ in range(80):
+                mid = (lo + hi) / 2
+                fm = self.W_integral(mid) - target
+                if flo * fm <= 0:
+                    hi, fhi = mid, fm
+                else:
+                    lo, flo = mid, fm
+            out.append((lo + hi) / 2)
+        return out
+
+    def lattice_bump_band(self, h_paper: float, n_max: int = 2000) -> tuple[int, int] | None:
+        """Widths m (neurons) of the self-sustained bumps a step-output field of unit spacing
+        holds: its edge neuron stays excited, sum_{j<m} w(j) >= h, and its outer neighbour
+        stays below, sum_{1<=j<=m} w(j) < h (the lattice form of 000 Eq 7). Amari's stable
+        continuum width a2 lies in or next to this band; the band's width, about
+        (A + w_inhib) / w_inhib neurons, is the lattice's pinning."""
+        w = self.w(np.arange(n_max + 1))
+        inner = np.cumsum(w[:-1])          # m = 1..n_max: sum_{j=0}^{m-1}
+        outer = np.cumsum(w[1:])           # sum_{j=1}^{m}
+        ok = np.nonzero((inner >= h_paper) & (outer < h_paper))[0] + 1
+        ok = ok[ok > 1]
+        return (int(ok.min()), int(ok.max())) if len(ok) else None
