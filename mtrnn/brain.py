@@ -25,7 +25,7 @@ from tpm.som import SOM, SOMConfig
 class TPMConfig:
     P: SOMConfig = field(default_factory=lambda: SOMConfig(rows=10, cols=10, sigma=0.003))
     Vd: SOMConfig = field(default_factory=lambda: SOMConfig(rows=6, cols=6, sigma=0.002))
-    Vv: SOMConfig = field(default_factory=lambda: SOMConfig(rows=12, cols=12, sigma=0.5))
+    Vv: SOMConfig = field(default_factory=lambda: SOMConfig(rows=12, cols=12, sigma=2.0))
 
 
 DIMS = {"P": 8, "Vd": 2, "Vv": 192}

@@ -83,7 +83,6 @@ def format_table(table: dict[str, dict]) -> str:
 def main(argv: list[str] | None = None) -> None:
     """python -m mtrnn.execute [--checkpoint outputs/latest] : print the success table."""
     import argparse
-    from pathlib import Path
 
     ap = argparse.ArgumentParser(prog="python -m mtrnn.execute", description=main.__doc__)
     ap.add_argument("--checkpoint", default="outputs/latest",
@@ -97,10 +96,12 @@ def main(argv: list[str] | None = None) -> None:
                     help="share of the real P,Vd,Vv in the input (1,1,1: sensory-guided, the "
                          "paper's; 0,0,0: imagery played on the arms)")
     a = ap.parse_args(argv)
-    path = Path(a.checkpoint)
-    if (path / "checkpoint").exists():
-        path = path / "checkpoint"
-    brain, _, _ = Brain.load(path)
+    from mtrnn.checkpoint import CheckpointError
+    from mtrnn.plan_app import load_brain
+    try:
+        brain = load_brain(a.checkpoint)
+    except CheckpointError as e:
+        raise SystemExit(f"python -m mtrnn.execute: error: {e}") from None
     fb = tuple(float(v) for v in a.feedback.split(","))
     if len(fb) != 3:
         ap.error("--feedback takes three numbers, e.g. 1,1,1")

@@ -57,7 +57,7 @@ def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
     run_dir = Path(run_dir)
     brain = load_brain(cfg.checkpoint, expect=cfg.model)
     obs = goal_observation(cfg.goal)
-    goal = goal_of(obs)
+    goal = goal_of(obs, brain)
     res = search(brain, goal, cfg.planner)
     log(f"goal {cfg.goal.name}: searched {cfg.planner.starts} starts x "
         f"{cfg.planner.iterations} iterations in {res['wall_s']:.1f} s "

@@ -12,8 +12,8 @@ starts run as one batch. The paper used plain gradient descent, lr 0.2, 2000 ite
 (`optim="sgd", lr=0.2, iterations=2000`); the default (Adam, lr 0.3, 40 iterations) finds the
 same plans in seconds. Converged starts are labelled by the primitive classifier and grouped
 into distinct plans; a start only counts as reaching the goal if its distance is within
-`tolerance` (0.01: the taught actions that do reach a goal end within ~0.007 of it, the others
-stay above ~0.03).
+`tolerance` (0.003: with the goal perceived through the TPMs, imagery of the taught actions
+that reach `left` comes within 0.0006 of it, the others no closer than 0.007).
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ class PlannerConfig:
     lr: float = 0.3
     optim: str = "adam"        # adam | sgd (the paper: sgd, lr 0.2, 2000 iterations)
     weights: dict[str, float] = field(default_factory=lambda: {"P": 1.0, "Vd": 1.0, "Vv": 1.0})
-    tolerance: float = 0.010   # a plan reaches the goal when its min distance is below this
+    tolerance: float = 0.003   # a plan reaches the goal when its min distance is below this
     min_step: int = 10         # the goal is looked for from this step of the imagery on
     steps: int = 0             # imagery length; 0: the longest learned action
     seed: int = 0
@@ -106,10 +106,17 @@ def min_distance_loss(brain: Brain, goal: dict[str, torch.Tensor], weights: dict
     return loss_fn
 
 
-def goal_of(obs) -> dict[str, torch.Tensor]:
-    """The goal sensor vectors of an observation (robots.env.Observation)."""
-    return {k: torch.as_tensor(np.asarray(getattr(obs, k)), dtype=torch.float64)
-            for k in MODALITIES}
+def goal_of(obs, brain: Brain | None = None) -> dict[str, torch.Tensor]:
+    """The goal sensor vectors of an observation (robots.env.Observation). With `brain`, as the
+    robot perceives them: through its TPMs (decode(encode(x)), Eq 1-2), the same space its
+    imagery lives in, so a soft TPM's reconstruction error does not count as distance."""
+    x = {k: torch.as_tensor(np.asarray(getattr(obs, k)), dtype=torch.float64)
+         for k in MODALITIES}
+    if brain is None:
+        return x
+    code = brain.encode(x["P"][None].numpy(), x["Vd"][None].numpy(), x["Vv"][None].numpy())
+    return {k: torch.as_tensor(v[0], dtype=torch.float64)
+            for k, v in brain.decode(code).items()}
 
 
 def random_starts(n: int, seed: int, n_is: int = 2) -> np.ndarray:

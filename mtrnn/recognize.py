@@ -77,7 +77,11 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--checkpoint", default="outputs/latest")
     ap.add_argument("--demos", default="data/demos")
     a = ap.parse_args(argv)
-    brain = load_brain(a.checkpoint)
+    from mtrnn.checkpoint import CheckpointError
+    try:
+        brain = load_brain(a.checkpoint)
+    except CheckpointError as e:
+        raise SystemExit(f"python -m mtrnn.recognize: error: {e}") from None
     demos = load_demos(a.demos, modes=("other",))
     r = recognize(brain, demos)
     for d, lab in zip(demos, r["labels"], strict=True):

@@ -84,7 +84,9 @@ def build(demos: list[Demo], tpm_cfg: TPMConfig, model_cfg: MTRNNConfig, dtype=t
 def extend(brain: Brain, demos: list[Demo]) -> Brain:
     """The same brain with an IS row for every action in `demos` it has not learned (Arie et al.
     2011 Sec 3.2.2: training continues from the first model with the new sequences added). New
-    rows start at seeded random potentials; TPMs, weights and the classifier are kept."""
+    rows start where the intention space is emptiest: the point of a grid over the IS
+    activations (0.05..0.95 per unit) farthest from every IS already learned (so a new action
+    is not born inside an old action's basin); TPMs, weights and the classifier are kept."""
     new = sorted({d.action for d in demos} - set(brain.actions))
     if not new:
         return brain
@@ -96,6 +98,15 @@ def extend(brain: Brain, demos: list[Demo]) -> Brain:
             if p.shape == q.shape:
                 p.copy_(q)
         model.IS[:len(brain.actions)] = old.IS
+        g = np.linspace(0.05, 0.95, 19)
+        cand = np.stack(np.meshgrid(*[g] * old.cfg.n_is, indexing="ij"), -1).reshape(-1,
+                                                                                  old.cfg.n_is)
+        taken = list(torch.sigmoid(old.IS).double().numpy())
+        for i in range(len(brain.actions), len(actions)):
+            d = np.min([np.linalg.norm(cand - t, axis=1) for t in taken], axis=0)
+            best = cand[int(np.argmax(d))]
+            model.IS[i] = torch.as_tensor(np.log(best / (1 - best)))
+            taken.append(best)
     lengths = dict(brain.lengths)
     for a in new:
         lengths[a] = int(round(np.mean([d.steps for d in demos if d.action == a])))

@@ -44,17 +44,33 @@ def brain():
 
 
 def test_knocked_over_goal_is_reached_by_the_knocking_actions(brain):
-    goal = goal_of(goal_observation(GoalConfig(name="knocked_right", block_x=0.12, block_y=-0.05,
-                                               yaw_deg=0, lying=True, success={"second": "K"})))
+    g = GoalConfig(name="knocked_right", block_x=0.12, block_y=-0.05, yaw_deg=0, lying=True,
+                   success={"second": "K"})
+    goal = goal_of(goal_observation(g), brain)
     res = search(brain, goal, PlannerConfig(starts=16, iterations=60))
     labels = {p["label"] for p in res["plans"]}
     assert labels and labels <= {"RK", "UK"}
-    assert all(p["distance"] <= 0.015 for p in res["plans"])
+    assert all(p["distance"] <= 0.003 for p in res["plans"])
 
 
 def test_unreachable_goal_is_not_reported_reached(brain):
     goal = goal_of(goal_observation(GoalConfig(name="held_up", block_x=0.12, block_y=0.017,
-                                               yaw_deg=0, block_lift=0.1, hold=True)))
+                                               yaw_deg=0, block_lift=0.1, hold=True)), brain)
     res = search(brain, goal, PlannerConfig(starts=16, iterations=60))
     assert res["plans"] == []
-    assert not any(res["reached"]) and min(res["distance"]) > 0.015
+    assert not any(res["reached"]) and min(res["distance"]) > 0.003
+
+
+def test_left_goal_is_reached_by_ul_and_executed(brain):
+    """The regression model knows RK, UK, UL: for `left` the search finds UL (RL needs the
+    imitation run), and enacting the plan in MuJoCo leaves the block in the left region."""
+    from mtrnn.execute import execute
+    from robots.env import Hoap3Env
+    from robots.goal import reached
+
+    g = GoalConfig()
+    res = search(brain, goal_of(goal_observation(g), brain), PlannerConfig(starts=16))
+    assert [p["label"] for p in res["plans"]] == ["UL"]
+    plan = res["plans"][0]
+    ex = execute(brain, torch.tensor(plan["is"]), Hoap3Env(), 0.0, steps=plan["t_star"] + 15)
+    assert reached(g, ex.outcome, ex.block), ex.outcome

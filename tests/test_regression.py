@@ -21,8 +21,8 @@ from robots.demos import load_demos
 
 ROOT = Path(__file__).resolve().parent.parent
 CKPT = ROOT / "tests" / "data" / "regression" / "checkpoint"
-MAX_STEP_ERR = 0.15    # worst joint, worst step
-MEAN_ERR = 0.03        # mean over joints and steps
+MAX_STEP_ERR = 0.10    # worst joint, worst step (shipped model: 0.066)
+MEAN_ERR = 0.012       # mean over joints and steps (shipped model: 0.008)
 
 
 @pytest.fixture(scope="module")
@@ -56,20 +56,20 @@ def test_the_novel_action_is_not_regenerated(brain, teaching):
 
 
 def test_training_from_scratch_reaches_the_stated_mse(tmp_path):
-    """300 epochs of the shipped defaults (about 20-30 s on a 2-core CI machine) reach
-    MSE <= 0.0016 (measured 0.00127); the full default run reaches the paper's 0.000733."""
+    """300 epochs of the shipped defaults (about 25 s on a 2-core CI machine) already reach the
+    paper's MSE 0.000733 (measured 0.00057 in the training objective)."""
     cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
                    loop=LoopConfig(epochs=300, checkpoint_every=300),
                    eval=EvalConfig(is_map_n=3, execute=False, recognize=False))
     summary = run(cfg, tmp_path / "run", log=lambda *_: None)
-    assert summary["mse"] <= 0.0016
+    assert summary["mse"] <= 0.000733
     assert summary["epochs"] == 300
 
 
 @pytest.mark.slow
 def test_default_training_reaches_the_papers_mse(tmp_path):
-    """The shipped defaults (1500 epochs, ~2-3 min here) end below the paper's 0.000733 in the
-    paper's open-loop MSE (measured 0.00041)."""
+    """The shipped defaults (1500 epochs, ~2 min here) end far below the paper's 0.000733 in
+    the paper's open-loop MSE (measured 0.00013)."""
     cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
                    eval=EvalConfig(is_map_n=3, execute=False, recognize=False))
     summary = run(cfg, tmp_path / "run", log=lambda *_: None)

@@ -10,3 +10,7 @@ data:
   observe_only: [RL]
 loop:
   epochs: 750
+# a gentle continuation: at the first training's lr the fresh Adam state shakes the weights
+# and the RL region the first model already had in its IS map is lost
+optim:
+  lr: 0.0005
