@@ -62,15 +62,17 @@ def test_unreachable_goal_is_not_reported_reached(brain):
 
 
 def test_left_goal_is_reached_by_ul_and_executed(brain):
-    """The regression model knows RK, UK, UL: for `left` the search finds UL (RL needs the
-    imitation run), and enacting the plan in MuJoCo leaves the block in the left region."""
+    """The regression model was taught RK, UK, UL: for `left` the search finds UL (and RL from
+    the RL region its IS map grew without being taught, never RK or UK), and enacting the UL
+    plan in MuJoCo leaves the block in the left region."""
     from mtrnn.execute import execute
     from robots.env import Hoap3Env
     from robots.goal import reached
 
     g = GoalConfig()
     res = search(brain, goal_of(goal_observation(g), brain), PlannerConfig(starts=16))
-    assert [p["label"] for p in res["plans"]] == ["UL"]
-    plan = res["plans"][0]
+    labels = [p["label"] for p in res["plans"]]
+    assert "UL" in labels and set(labels) <= {"UL", "RL"}
+    plan = res["plans"][labels.index("UL")]
     ex = execute(brain, torch.tensor(plan["is"]), Hoap3Env(), 0.0, steps=plan["t_star"] + 15)
     assert reached(g, ex.outcome, ex.block), ex.outcome
