@@ -48,6 +48,7 @@ class EvalConfig:
     trials: int = 3
     noise: float = 0.005
     recognize: bool = True   # IS inference on the demonstrator's sequences of learned actions
+    lead: float = 0.5        # servo-lag lead of executed arm targets (mtrnn.execute; 0: none)
 
 
 @dataclass
@@ -223,7 +224,8 @@ def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) ->
         log(f"recognition by IS inference: {100 * r['accuracy']:.0f}% of {len(others)} "
             f"demonstrator sequences ({r['wall_s']:.1f} s)")
     if ev.execute:
-        table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise)
+        table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise,
+                              lead=ev.lead)
         out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}
         log("executed in the simulator (seeded noise):\n" + format_table(table))
     return out

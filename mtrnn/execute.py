@@ -16,6 +16,8 @@ from mtrnn.brain import Brain
 from robots.env import EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
 
+LEAD = 0.5   # measured: 25/45 and 24/45 successes over two noise seeds, against 21 and 18 at 0
+
 
 @dataclass
 class Execution:
@@ -29,10 +31,14 @@ class Execution:
 @torch.no_grad()
 def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: float = 0.0,
             steps: int = 150, seed: int | None = None,
-            feedback: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> Execution:
+            feedback: tuple[float, float, float] = (1.0, 1.0, 1.0),
+            lead: float = LEAD) -> Execution:
     """Act from one IS. `feedback` is, per modality (P, Vd, Vv), the share of the real sensor's
     code in the network's input, the rest being its own prediction: (1, 1, 1) is the paper's
-    sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms."""
+    sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms. The arm target is
+    P_hat(t+1) + lead (P_hat(t+1) - P(t)): the position servos lag about a control step behind
+    their target, and the network predicts the *measured* posture, so a lead term makes the
+    measured posture land on the prediction (lead 0 is the paper's literal rule)."""
     obs = env.reset(offset_cm=offset_cm, mode="self", seed=seed)
     dt = brain.dtype
     state = brain.model.init_state(torch.as_tensor(is_value, dtype=dt).reshape(1, -1),
@@ -45,7 +51,7 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
         x = r * brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None]) + (1 - r) * y
         state, y = brain.model.step(state, x)
         p_hat = brain.decode(y)["P"][0]
-        obs = env.step_scaled(p_hat)
+        obs = env.step_scaled(p_hat + lead * (p_hat - obs.P))
         P.append(obs.P)
         P_hat.append(p_hat)
         block.append(obs.block)
@@ -56,7 +62,8 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
 
 def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
                   noise: float = 0.01, seed: int = 0,
-                  feedback: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> dict[str, dict]:
+                  feedback: tuple[float, float, float] = (1.0, 1.0, 1.0),
+                  lead: float = LEAD) -> dict[str, dict]:
     """Execute each learned action at each offset, `trials` times with seeded sensor and
     actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}."""
     env = Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed))
@@ -67,7 +74,7 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
             for k in range(trials):
                 ex = execute(brain, brain.is_of(a), env, off, steps=brain.lengths[a],
                              seed=seed * 100_003 + 1000 * k + int(10 * off) + 500,
-                             feedback=feedback)
+                             feedback=feedback, lead=lead)
                 labels.append(ex.outcome.label)
         table[a] = {"ok": sum(lab == a for lab in labels), "runs": len(labels), "labels": labels}
     return table
@@ -92,6 +99,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--trials", type=int, default=3)
     ap.add_argument("--noise", type=float, default=0.005)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--lead", type=float, default=LEAD,
+                    help="servo-lag lead on the arm target (0: P_hat as is, the paper's rule)")
     ap.add_argument("--feedback", default="1,1,1",
                     help="share of the real P,Vd,Vv in the input (1,1,1: sensory-guided, the "
                          "paper's; 0,0,0: imagery played on the arms)")
@@ -106,7 +115,7 @@ def main(argv: list[str] | None = None) -> None:
     if len(fb) != 3:
         ap.error("--feedback takes three numbers, e.g. 1,1,1")
     table = success_table(brain, a.actions or brain.actions, tuple(a.offsets), a.trials,
-                          a.noise, a.seed, fb)
+                          a.noise, a.seed, fb, a.lead)
     print(format_table(table))
 
 
