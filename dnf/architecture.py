@@ -156,10 +156,11 @@ class Architecture:
                                 out if b.shared else out.unsqueeze(1)))
         self._drive = self.h + self.S_ext
 
-    def output(self, u: torch.Tensor) -> torch.Tensor:
-        f = torch.addcmul(self._bthr, u, self.beta).sigmoid_()
+    def output(self, u: torch.Tensor, out: torch.Tensor | None = None) -> torch.Tensor:
+        """f(u): the sigmoid of 000 Eq 3, or Amari's step for fields with output: step."""
+        f = torch.addcmul(self._bthr, u, self.beta, out=out).sigmoid_()
         if self.any_step:
-            f = torch.where(self.step_out, (u > self.thr).to(u.dtype), f)
+            f = torch.where(self.step_out, (u > self.thr).to(u.dtype), f, out=out)
         return f
 
     def gates(self) -> torch.Tensor:
@@ -168,9 +169,7 @@ class Architecture:
 
     def step(self) -> None:
         u, lat = self.u, self._lat
-        torch.addcmul(self._bthr, u, self.beta, out=self._f).sigmoid_()
-        if self.any_step:
-            torch.where(self.step_out, (u > self.thr).to(u.dtype), self._f, out=self._f)
+        self.output(u, out=self._f)
         for b, fb, out in self._views:
             if b.shared:
                 torch.mm(fb, b.kernel, out=out)

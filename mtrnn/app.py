@@ -25,6 +25,7 @@ from mtrnn.trainer import (
     build,
     extend,
     final_mse,
+    optim_params,
     optimizer_tensors,
     train_loop,
 )
@@ -143,7 +144,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         writer.add_scalar("train/mse", d["mse"], epoch)
 
     def on_checkpoint(epoch, opt, history):
-        brain.save(ckpt, optimizer_tensors(opt, [n for n, _ in _named(brain)]),
+        brain.save(ckpt, optimizer_tensors(opt, [n for n, _ in optim_params(brain.model)]),
                    {"epoch": epoch, "history": history, "config": asdict(cfg)})
 
     start = 0
@@ -179,10 +180,6 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         point_latest(outputs, run_dir)
     return summary
 
-
-def _named(brain: Brain):
-    m = brain.model
-    return [(n, p) for n, p in m.named_parameters() if n != "IS"] + [("IS", m.IS)]
 
 
 def _tpm_data(demos) -> dict:

@@ -252,10 +252,7 @@ class MTRNN(torch.nn.Module):
             else:
                 u_o[t + 1] = lam_o * u_o[t] + kap_o * ao
             y_o[t + 1] = self.softmax_groups(u_o[t + 1])
-            if r < 1:
-                torch.add(r * qT[t + 1], y_o[t + 1], alpha=1 - r, out=x[t + 1])
-            else:
-                x[t + 1] = qT[t + 1]
+            torch.add(r * qT[t + 1], y_o[t + 1], alpha=1 - r, out=x[t + 1])
         eps = 1e-12
         kl = (mT * qT * (torch.log(qT + eps) - torch.log(y_o + eps))).sum()
         err = mT * (y_o - qT)
@@ -276,15 +273,14 @@ class MTRNN(torch.nn.Module):
                 break
             # Eq 9 for the IO units: y - y*, plus what the fed-back prediction caused.
             go = err[t].clone()
-            if r < 1:
-                dx = g_c[t + 1] @ Wk_in                         # = dE/da_c(t) @ W_in
-                if use_oo:
-                    dx.addmm_(da_o, W_oo)
-                v = (1 - r) * dx
-                yv = y_o[t] * v
-                go += yv - y_o[t] * torch.cat(
-                    [yv[:, a_:b_].sum(-1, keepdim=True).expand(-1, b_ - a_)
-                     for a_, b_ in self.bounds], -1)
+            dx = g_c[t + 1] @ Wk_in                             # = dE/da_c(t) @ W_in
+            if use_oo:
+                dx.addmm_(da_o, W_oo)
+            v = (1 - r) * dx
+            yv = y_o[t] * v
+            go += yv - y_o[t] * torch.cat(
+                [yv[:, a_:b_].sum(-1, keepdim=True).expand(-1, b_ - a_)
+                 for a_, b_ in self.bounds], -1)
             if lam_o != 0:
                 go += lam_o * g_o[t + 1]
             g_o[t] = go

@@ -46,7 +46,7 @@ def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
     p = Path(path)
     if (p / "checkpoint.json").exists():
         p = p / "checkpoint"
-    return Brain.load(p.resolve() if p.exists() or p.parent.exists() else p, expect=expect)[0]
+    return Brain.load(p, expect=expect)[0]
 
 
 def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:

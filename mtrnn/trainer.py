@@ -113,6 +113,12 @@ def extend(brain: Brain, demos: list[Demo]) -> Brain:
     return Brain(brain.maps, model, actions, brain.classifier, lengths, brain.x0)
 
 
+def optim_params(model: MTRNN) -> list[tuple[str, torch.nn.Parameter]]:
+    """Parameters in the optimizer's order (the IS table last, in its own group); checkpoints
+    name the optimizer state by this order."""
+    return [(n, p) for n, p in model.named_parameters() if n != "IS"] + [("IS", model.IS)]
+
+
 def make_optimizer(named: list[tuple[str, torch.nn.Parameter]], cfg: OptimConfig,
                    ) -> torch.optim.Optimizer:
     groups = [{"params": [p for n, p in named if n != "IS"]},
@@ -156,7 +162,7 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
     if loop.threads:
         torch.set_num_threads(loop.threads)
     model = brain.model
-    named = [(n, p) for n, p in model.named_parameters() if n != "IS"] + [("IS", model.IS)]
+    named = optim_params(model)
     names = [n for n, _ in named]
     params = [p for _, p in named]
     opt = make_optimizer(named, optim_cfg)
