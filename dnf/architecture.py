@@ -90,6 +90,11 @@ class Architecture:
         self.pop_thr = torch.stack([self.thr[w[0]] for w in windows]) if windows else \
             torch.zeros(0, dtype=dtype)
         self.pop_of = {p: i for i, p in enumerate(self.pops)}
+        self.pop_range: dict[str, tuple[int, int]] = {}   # a field's populations: [a, b)
+        i = 0
+        for f in cfg.fields:
+            self.pop_range[f.name] = (i, i + len(f.populations))
+            i += len(f.populations)
         # couplings: S_c = C @ g over the populations that are a connection's source
         self.sources = sorted({self.pop_of[c.source] for c in cfg.connections})
         col = {p: j for j, p in enumerate(self.sources)}
@@ -106,11 +111,15 @@ class Architecture:
     def profile(self, target: str, amplitude: float = 1.0, sigma: float | None = None,
                 ) -> torch.Tensor:
         """Flat (N,) Gaussian input of `amplitude` at population FIELD.pop (scaled by the
-        field's k), or at a neuron position FIELD@x."""
+        field's k), at a neuron position FIELD@x, or uniform over a whole FIELD."""
         fname, _, pop = target.replace("@", ".").partition(".")
         if fname not in self.slices:
             raise ArchitectureError(f"input target {target!r}: unknown field {fname!r}")
         f = self.cfg.field(fname)
+        out = torch.zeros(self.N, dtype=self.dtype)
+        if not pop:
+            out[self.slices[fname]] = amplitude * f.k
+            return out
         if "@" in target:
             c = float(pop)
         elif pop in f.populations:
@@ -120,7 +129,6 @@ class Architecture:
                                     f"{fname} (has {f.populations})")
         x = torch.arange(f.size, dtype=self.dtype) + 0.5
         sig = f.pop_sigma if sigma is None else sigma
-        out = torch.zeros(self.N, dtype=self.dtype)
         out[self.slices[fname]] = amplitude * f.k * torch.exp(-(x - c) ** 2 / (2 * sig**2))
         return out
 
@@ -206,19 +214,19 @@ class Architecture:
     def field_u(self, name: str) -> np.ndarray:
         return self.u[self.slices[name]].numpy().copy()
 
+    def _peaks(self, field: str) -> tuple[np.ndarray, int]:
+        a, b = self.pop_range[field]
+        return (self.u[self.pop_idx[a:b]].amax(-1) - self.pop_thr[a:b]).numpy(), a
+
     def active(self, field: str) -> list[str]:
         """The populations of `field` that are suprathreshold now."""
-        g = self.gates()
-        return [p.split(".")[1] for p in self.pops if p.startswith(field + ".")
-                and g[self.pop_of[p]] > 0]
+        above, _ = self._peaks(field)
+        pops = self.cfg.field(field).populations
+        return [pops[i] for i in np.nonzero(above > 0)[0]]
 
     def winner(self, field: str) -> str | None:
         """The most active suprathreshold population of a decision field, or None."""
-        best, val = None, -np.inf
-        peaks = self.u[self.pop_idx].amax(-1)
-        for p in self.pops:
-            if p.startswith(field + "."):
-                i = self.pop_of[p]
-                if peaks[i] > self.pop_thr[i] and peaks[i] > val:
-                    best, val = p.split(".")[1], float(peaks[i])
-        return best
+        above, _ = self._peaks(field)
+        if not len(above) or above.max() <= 0:
+            return None
+        return self.cfg.field(field).populations[int(above.argmax())]

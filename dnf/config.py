@@ -7,7 +7,10 @@ named points spread evenly along their field (centre of population i of P: (i + 
 Connections are declared from source to target, `source: FIELD.pop`, `target: FIELD.pop`, with
 a `weight` a_mj: while the source population is suprathreshold, the target gets a Gaussian input
 of amplitude weight x the target field's `k` at the target population (paper 000 Eq 10, 001
-Eq 4). `validate()` collects every problem into one message.
+Eq 4). A target that names a whole field (`target: FIELD`) gets a uniform input instead (a
+global boost or, with a negative weight, a switch that disables the field, as 001's positive
+emotion disables the error checks); `source` or `target` may be a list, which declares one
+connection per pair. `validate()` collects every problem into one message.
 
     fields:
       - {name: AOL, size: 60, tau: 10, h: -3, populations: [above, side], kernel: {A: 4}}
@@ -105,14 +108,17 @@ class ArchitectureConfig:
         for i, c in enumerate(self.connections):
             for end in ("source", "target"):
                 ref = getattr(c, end)
-                problem = self.resolve_problem(ref)
+                problem = self.resolve_problem(ref, whole_field=end == "target")
                 if problem:
                     p.append(f"connection {i} ({c.source} -> {c.target}): {end} {problem}")
         return p
 
-    def resolve_problem(self, ref: str) -> str | None:
+    def resolve_problem(self, ref: str, whole_field: bool = False) -> str | None:
+        if whole_field and isinstance(ref, str) and "." not in ref:
+            return None if any(f.name == ref for f in self.fields) else \
+                f"{ref!r}: unknown field {ref!r}"
         if not isinstance(ref, str) or ref.count(".") != 1:
-            return f"{ref!r} must be FIELD.population"
+            return f"{ref!r} must be FIELD.population" + (" or FIELD" if whole_field else "")
         fname, pop = ref.split(".")
         try:
             f = self.field(fname)
@@ -158,12 +164,23 @@ def from_dict(d: dict, name: str = "") -> ArchitectureConfig:
             problems.append(f"{where}: {e}")
             return cls()
 
+    # `templates:` only holds YAML anchors that fields merge in (`<<: *decision`)
     top = make(ArchitectureConfig, {k: v for k, v in d.items()
-                                    if k not in ("fields", "connections")}, "architecture")
+                                    if k not in ("fields", "connections", "templates")},
+               "architecture")
     top.name = top.name or name
     top.fields = [make(FieldConfig, f, f"fields[{i}]") for i, f in enumerate(d.get("fields", []))]
-    top.connections = [make(ConnectionConfig, c, f"connections[{i}]")
-                       for i, c in enumerate(d.get("connections", []))]
+    top.connections = []
+    for i, c in enumerate(d.get("connections", [])):
+        if isinstance(c, dict):   # lists of sources / targets: one connection per pair
+            srcs, tgts = c.get("source", ""), c.get("target", "")
+            for s in (srcs if isinstance(srcs, list) else [srcs]):
+                for t in (tgts if isinstance(tgts, list) else [tgts]):
+                    top.connections.append(make(ConnectionConfig, {**c, "source": s,
+                                                                   "target": t},
+                                                f"connections[{i}]"))
+        else:
+            top.connections.append(make(ConnectionConfig, c, f"connections[{i}]"))
     if problems:
         raise ArchitectureError(f"architecture {top.name or '<unnamed>'}: " + "; ".join(problems))
     return top.check()
