@@ -17,22 +17,10 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
+from conf_choice import check_choice
 from mtrnn.plan_app import PlanApp, run
 
-ROOT = Path(__file__).resolve().parent
 ConfigStore.instance().store(name="plan_schema", node=PlanApp)
-
-
-def check_goal(argv: list[str]) -> None:
-    """One line for an unknown goal, before Hydra's multi-line error."""
-    known = sorted(p.stem for p in (ROOT / "conf" / "goal").glob("*.yaml"))
-    for a in argv:
-        if a.startswith("goal="):
-            name = a.split("=", 1)[1]
-            if name not in known:
-                print(f"plan.py: error: unknown goal {name!r}; goals: {', '.join(known)}",
-                      file=sys.stderr)
-                sys.exit(2)
 
 
 @hydra.main(version_base=None, config_path="conf", config_name="plan")
@@ -46,5 +34,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    check_goal(sys.argv[1:])
+    check_choice(sys.argv[1:], "goal", "plan.py")
     main()

@@ -9,7 +9,10 @@ from dnf.config import ArchitectureConfig
 
 
 def spacetime(history: dict[str, np.ndarray], cfg: ArchitectureConfig,
-              fields: list[str] | None = None, title: str = ""):
+              fields: list[str] | None = None, title: str = "", dt_s: float | None = None,
+              marks: list[tuple[float, str]] | None = None):
+    """One panel per field. `dt_s`: seconds per Euler step (time axis in s instead of field
+    time); `marks`: (time, label) lines across every panel, like the papers' T1, T2, ..."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -19,7 +22,7 @@ def spacetime(history: dict[str, np.ndarray], cfg: ArchitectureConfig,
     for ax, name in zip(axes[0], fields, strict=True):
         u = history[name]
         f = cfg.field(name)
-        T = len(u) * cfg.dt
+        T = len(u) * (dt_s if dt_s is not None else cfg.dt)
         lim = max(abs(u.min()), abs(u.max()), 1e-6)
         im = ax.imshow(u, origin="lower", aspect="auto", cmap="RdBu_r", vmin=-lim, vmax=lim,
                        extent=(0, f.size, 0, T))
@@ -28,7 +31,12 @@ def spacetime(history: dict[str, np.ndarray], cfg: ArchitectureConfig,
         ax.set_xticks([f.centre(p) for p in f.populations])
         ax.set_xticklabels(f.populations, rotation=60, ha="right", fontsize=7)
         ax.set_title(name, fontsize=9)
-        ax.set_ylabel("time")
+        ax.set_ylabel("time (s)" if dt_s is not None else "time")
+        for i, (tm, label) in enumerate(marks or []):
+            ax.axhline(tm, color="0.3", lw=0.6, ls="--")
+            if ax is axes[0][0]:
+                ax.text(0.5, tm, label, fontsize=6, va="bottom", color="0.1",
+                        clip_on=True, alpha=0.9, zorder=3 + i)
         fig.colorbar(im, ax=ax, shrink=0.8, label="u")
     if title:
         fig.suptitle(title, fontsize=10)

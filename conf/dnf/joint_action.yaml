@@ -10,7 +10,7 @@
 #   decision: A 1.5, sigma 2.5, w_inhib 0.3, h -5 (mono-stable, h beyond W_m: self-stabilised,
 #             one winner; ignition 4.3 = k, sustain 2.6);
 #   several:  the same with a 5-neuron cutoff (several self-stabilised bumps: AOL, CSGL_next);
-#   memory:   Mexican hat A 2.5, sigma 2, A_inh 1.2, sigma_inh 5, cutoff 9, h -2 (bistable,
+#   memory:   Mexican hat A 2.5, sigma 2, A_inh 1.2, sigma_inh 5, cutoff 6, h -2 (bistable,
 #             multi-bump: a remembered object outlives its input; vision erases it).
 # Time: one Euler step dt = 1 is 50 ms of the scenario (joint.py); tau 5 = 0.25 s.
 #
@@ -28,7 +28,7 @@ templates:
                      kernel: {A: 1.5, sigma: 2.5, w_inhib: 0.3, cutoff: 5}}
   memory: &memory {tau: 5, h: -2, beta: 4, k: 2.5, pop_sigma: 2.5,
                    kernel: {kind: mexican_hat, A: 2.5, sigma: 2, A_inh: 1.2, sigma_inh: 5,
-                            w_inhib: 0, cutoff: 9}}
+                            w_inhib: 0, cutoff: 6}}
 fields:
   # observed hand actions of the partner (vision): grip types on each part, a reach whose end is hidden,
   # placing back, removing a part, holding out the hand, no object-directed action (idle)

@@ -1,0 +1,41 @@
+"""Run a joint-action scenario: the robot infers its partner's goal and emotion and picks a
+complementary action (Erlhagen & Bicho, papers 000 and 001).
+
+    python joint.py                               # scenario=s51_anticipation (000 Sec 5.1)
+    python joint.py scenario=exp1_2               # 001 Experiment 1-2
+    python joint.py -m scenario=exp4_fear,exp4_neutral,exp4_happy
+    python -m joint.report                        # every scenario against the papers
+
+Scenarios are conf/scenario/*.yaml; the architecture is conf/dnf/joint_action.yaml. Writes
+outputs/<date>/<time>_joint_<scenario>/ (timeline.json, summary.json, PNG, tb/).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.config_store import ConfigStore
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from conf_choice import check_choice
+from joint.app import JointApp, run_app
+
+ConfigStore.instance().store(name="joint_schema", node=JointApp)
+
+
+@hydra.main(version_base=None, config_path="conf", config_name="joint")
+def main(cfg: DictConfig) -> None:
+    app: JointApp = OmegaConf.to_object(cfg)
+    try:
+        run_app(app, Path(HydraConfig.get().runtime.output_dir))
+    except (ValueError, KeyError) as e:   # scenario, architecture or config problems
+        print(f"joint.py: error: {e}", file=sys.stderr)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    check_choice(sys.argv[1:], "scenario", "joint.py")
+    main()
