@@ -6,7 +6,9 @@ architecture <= 200 us).
 
 Prints steps/s of 100 stacked 100-neuron fields sharing a kernel (one GEMM a step) and with a
 kernel each (a batched product), beside one field stepped 100 times as the baseline measured in
-the same run; then the time of one step of conf/dnf/joint_action.yaml.
+the same run; then the time of one step of conf/dnf/joint_action.yaml, bare and inside the
+whole-construction scenario (001 Exp 5: inputs and gates changing as the task goes on), and the
+scenario's simulated seconds per wall second with the robot loop.
 """
 
 from __future__ import annotations
@@ -52,7 +54,26 @@ def main() -> None:
     ja = Architecture(load(ROOT / "conf" / "dnf" / "joint_action.yaml"))
     r = rate(ja, 3000)
     print(f"joint-action architecture ({len(ja.cfg.fields)} fields, {ja.N} neurons, "
-          f"{len(ja.pops)} populations): {1e6 / r:.0f} us per step (target <= 200 us)")
+          f"{len(ja.pops)} populations), no input: {1e6 / r:.0f} us per step")
+    from joint.scenario import load_scenario, run
+
+    spent = []
+    step = Architecture.step
+
+    def timed(self):
+        t = time.perf_counter()
+        step(self)
+        spent.append(time.perf_counter() - t)
+
+    Architecture.step = timed
+    try:
+        tl, _ = run(load_scenario(ROOT / "conf" / "scenario" / "exp5.yaml"), record=False)
+    finally:
+        Architecture.step = step
+    us = 1e6 * sum(spent) / len(spent)
+    print(f"  inside scenario exp5 ({len(spent)} steps): {us:.0f} us per step (target <= 200 us);"
+          f" with the robot loop {tl['end_s'] / tl['wall_s']:.0f} s simulated per s "
+          f"({1e6 * tl['wall_s'] / tl['steps']:.0f} us per 50 ms step)")
 
 
 if __name__ == "__main__":

@@ -101,8 +101,9 @@ class Architecture:
         C = torch.zeros(self.N, len(self.sources), dtype=dtype)
         for c in cfg.connections:
             C[:, col[self.pop_of[c.source]]] += c.weight * self.profile(c.target)
-        self.C = C
-        self.src_idx = self.pop_idx[self.sources] if self.sources else None
+        self.Ct = C.t().contiguous()            # (sources, N): a row per source population
+        self.src_flat = self.pop_idx[self.sources].reshape(-1) if self.sources else None
+        self.src_width = self.pop_idx.shape[1]
         self.src_thr = self.pop_thr[self.sources] if self.sources else None
         self.forget = [(f, self.slices[f.name]) for f in cfg.fields if f.forget is not None]
         self.reset()
@@ -163,6 +164,9 @@ class Architecture:
             self._views.append((b, fb if b.shared else fb.unsqueeze(1),
                                 out if b.shared else out.unsqueeze(1)))
         self._drive = self.h + self.S_ext
+        n_src = len(self.sources)
+        self._g = torch.zeros(n_src, dtype=torch.bool)
+        self._Sc = torch.zeros(self.N, dtype=self.dtype)
 
     def output(self, u: torch.Tensor, out: torch.Tensor | None = None) -> torch.Tensor:
         """f(u): the sigmoid of 000 Eq 3, or Amari's step for fields with output: step."""
@@ -185,8 +189,13 @@ class Architecture:
                 torch.bmm(fb, b.kernel, out=out)
         lat.add_(self._drive)
         if self.sources:
-            g = (u[self.src_idx].amax(-1) > self.src_thr).to(self.dtype)
-            lat.addmv_(self.C, g)
+            # gates change seldom: recompute the coupling input only when they do
+            g = u.index_select(0, self.src_flat).view(-1, self.src_width).amax(-1) \
+                > self.src_thr
+            if not torch.equal(g, self._g):
+                self._g = g
+                self._Sc = self.Ct[g].sum(0) if bool(g.any()) else torch.zeros_like(u)
+            lat.add_(self._Sc)
         u.mul_(self._decay).addcmul_(lat, self.rate)   # u + dt/tau (-u + drive + lateral)
         if self.any_noise:
             u.addcmul_(torch.randn(self.N, generator=self.gen, dtype=self.dtype), self.noise_amp)
