@@ -36,17 +36,21 @@ class Architecture:
         cfg.check()
         self.cfg, self.dtype = cfg, dtype
         self.gen = torch.Generator().manual_seed(seed)
-        order = sorted(range(len(cfg.fields)), key=lambda i: cfg.fields[i].size)
+        def geometry(f):
+            return (f.size, tuple(f.shape))
+
+        order = sorted(range(len(cfg.fields)), key=lambda i: geometry(cfg.fields[i]))
         self.banks: list[_Bank] = []
         self.slices: dict[str, slice] = {}
         off = 0
-        by_size: dict[int, list[int]] = {}
+        by_geom: dict[tuple, list[int]] = {}   # same size and shape: one product per step
         for i in order:
-            by_size.setdefault(cfg.fields[i].size, []).append(i)
-        for n, idx in by_size.items():
+            by_geom.setdefault(geometry(cfg.fields[i]), []).append(i)
+        for (n, _), idx in by_geom.items():
             kernels = [cfg.fields[i].kernel for i in idx]
             shared = all(k == kernels[0] for k in kernels)
-            mats = [torch.as_tensor(k.matrix(n), dtype=dtype) for k in
+            xy = cfg.fields[idx[0]].coords()
+            mats = [torch.as_tensor(k.matrix_at(xy), dtype=dtype) for k in
                     (kernels[:1] if shared else kernels)]
             K = mats[0] if shared else torch.stack(mats)
             self.banks.append(_Bank(idx, n, off, K.contiguous(), shared))
@@ -77,12 +81,10 @@ class Architecture:
         windows = []
         for f in cfg.fields:
             s = self.slices[f.name]
-            P = len(f.populations)
+            xy, half = f.coords(), np.maximum(0.5, f.cell() / 2)
             for p in f.populations:
-                c = f.centre(p)
-                half = max(0.5, f.size / (2 * P))
-                lo, hi = int(np.floor(c - half + 0.5)), int(np.ceil(c + half - 0.5))
-                windows.append([s.start + j for j in range(max(lo, 0), min(hi, f.size))])
+                inside = np.all(np.abs(xy - f.centre_xy(p)) <= half + 1e-9, axis=1)
+                windows.append([s.start + int(j) for j in np.nonzero(inside)[0]])
                 self.pops.append(f"{f.name}.{p}")
         width = max((len(w) for w in windows), default=1)
         self.pop_idx = torch.tensor([w + [w[len(w) // 2]] * (width - len(w)) for w in windows],
@@ -112,7 +114,8 @@ class Architecture:
     def profile(self, target: str, amplitude: float = 1.0, sigma: float | None = None,
                 ) -> torch.Tensor:
         """Flat (N,) Gaussian input of `amplitude` at population FIELD.pop (scaled by the
-        field's k), at a neuron position FIELD@x, or uniform over a whole FIELD."""
+        field's k), at a position FIELD@x (FIELD@row,col on a 2-D field), or uniform over a
+        whole FIELD."""
         fname, _, pop = target.replace("@", ".").partition(".")
         if fname not in self.slices:
             raise ArchitectureError(f"input target {target!r}: unknown field {fname!r}")
@@ -122,15 +125,21 @@ class Architecture:
             out[self.slices[fname]] = amplitude * f.k
             return out
         if "@" in target:
-            c = float(pop)
+            try:
+                c = np.array([float(v) for v in target.split("@", 1)[1].split(",")])
+            except ValueError:
+                c = np.array([])
+            if len(c) != f.dims:
+                raise ArchitectureError(f"input target {target!r}: {fname} is {f.dims}-D, "
+                                        f"give {'FIELD@x' if f.dims == 1 else 'FIELD@row,col'}")
         elif pop in f.populations:
-            c = f.centre(pop)
+            c = f.centre_xy(pop)
         else:
             raise ArchitectureError(f"input target {target!r}: unknown population {pop!r} of "
                                     f"{fname} (has {f.populations})")
-        x = torch.arange(f.size, dtype=self.dtype) + 0.5
+        d2 = torch.as_tensor(((f.coords() - c) ** 2).sum(1), dtype=self.dtype)
         sig = f.pop_sigma if sigma is None else sigma
-        out[self.slices[fname]] = amplitude * f.k * torch.exp(-(x - c) ** 2 / (2 * sig**2))
+        out[self.slices[fname]] = amplitude * f.k * torch.exp(-d2 / (2 * sig**2))
         return out
 
     def set_input(self, name: str, target: str | None, amplitude: float = 0.0,

@@ -1,9 +1,11 @@
 """Declarative DNF architectures: fields, populations, connections, external inputs (YAML).
 
-Naming follows the DNF toolkits (cedar, dft): a field element has a `size` (neurons), a time
-scale `tau`, a resting level `h` (negative: the papers' global inhibition h > 0 is -h here), an
+Naming follows the DNF toolkits (cedar, dft): a field element has a `size` (neurons) or, for a
+2-D field, a `shape` [rows, cols] (size is then rows x cols), a time scale `tau`, a resting
+level `h` (negative: the papers' global inhibition h > 0 is -h here), an
 output sigmoid slope `beta` and `threshold`, and a lateral-interaction `kernel`. Populations are
-named points spread evenly along their field (centre of population i of P: (i + 0.5) size / P).
+named points spread evenly along their field (centre of population i of P: (i + 0.5) size / P);
+on a 2-D field they tile it row by row on a grid of ceil(sqrt(P)) columns.
 Connections are declared from source to target, `source: FIELD.pop`, `target: FIELD.pop`, with
 a `weight` a_mj: while the source population is suprathreshold, the target gets a Gaussian input
 of amplitude weight x the target field's `k` at the target population (paper 000 Eq 10, 001
@@ -22,6 +24,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 from dnf.kernel import KernelConfig
 
@@ -44,6 +48,7 @@ class ForgetConfig:
 class FieldConfig:
     name: str = ""
     size: int = 60
+    shape: list[int] = field(default_factory=list)   # [rows, cols]: a 2-D field
     tau: float = 10.0
     h: float = -3.0
     beta: float = 4.0
@@ -56,9 +61,45 @@ class FieldConfig:
     populations: list[str] = field(default_factory=list)
     forget: ForgetConfig | None = None
 
-    def centre(self, pop: str) -> float:
+    def __post_init__(self):
+        if len(self.shape) == 2 and all(isinstance(d, int) and d > 0 for d in self.shape):
+            self.size = self.shape[0] * self.shape[1]
+
+    @property
+    def dims(self) -> int:
+        return 2 if self.shape else 1
+
+    def coords(self) -> np.ndarray:
+        """(size, dims) position of each neuron (grid steps, centred in its cell)."""
+        if not self.shape:
+            return (np.arange(self.size) + 0.5)[:, None]
+        r, c = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
+        return np.stack([r.ravel(), c.ravel()], 1) + 0.5
+
+    def pop_grid(self) -> tuple[int, int]:
+        P = max(len(self.populations), 1)
+        if not self.shape:
+            return 1, P
+        cols = int(np.ceil(np.sqrt(P)))
+        return int(np.ceil(P / cols)), cols
+
+    def cell(self) -> np.ndarray:
+        """Extent of one population's cell along each dimension."""
+        rows, cols = self.pop_grid()
+        if not self.shape:
+            return np.array([self.size / cols])
+        return np.array([self.shape[0] / rows, self.shape[1] / cols])
+
+    def centre_xy(self, pop: str) -> np.ndarray:
         i = self.populations.index(pop)
-        return (i + 0.5) * self.size / len(self.populations)
+        rows, cols = self.pop_grid()
+        if not self.shape:
+            return np.array([(i + 0.5) * self.size / cols])
+        return (np.array([i // cols, i % cols]) + 0.5) * self.cell()
+
+    def centre(self, pop: str) -> float:
+        """Position along a 1-D field (along the columns of a 2-D one)."""
+        return float(self.centre_xy(pop)[-1])
 
 
 @dataclass
@@ -96,6 +137,9 @@ class ArchitectureConfig:
                 p.append(f"{w}: tau must be > 0, got {f.tau}")
             if f.size < 1:
                 p.append(f"{w}: size must be >= 1, got {f.size}")
+            if f.shape and (len(f.shape) != 2 or not all(isinstance(d, int) and d > 0
+                                                         for d in f.shape)):
+                p.append(f"{w}: shape must be [rows, cols] of positive integers, got {f.shape}")
             if f.output not in ("sigmoid", "step"):
                 p.append(f"{w}: output must be sigmoid or step, got {f.output!r}")
             if f.tau > 0 and self.dt > f.tau:
@@ -158,6 +202,7 @@ def from_dict(d: dict, name: str = "") -> ArchitectureConfig:
             if kw.get("forget") is not None:
                 kw["forget"] = make(ForgetConfig, kw["forget"], f"{where}.forget")
             kw["populations"] = list(kw.get("populations", []))
+            kw["shape"] = list(kw.get("shape", []))
         try:
             return cls(**kw)
         except TypeError as e:

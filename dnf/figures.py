@@ -1,5 +1,6 @@
 """Field space-time plots (like paper 000 Fig 3, 5, 7, 8): u(x, t) of each field as an image,
-time upward, populations marked along x, the threshold contour drawn."""
+time upward, populations marked along x, the threshold contour drawn (a 2-D field shows, for
+each column, its strongest row)."""
 
 from __future__ import annotations
 
@@ -22,11 +23,14 @@ def spacetime(history: dict[str, np.ndarray], cfg: ArchitectureConfig,
     for ax, name in zip(axes[0], fields, strict=True):
         u = history[name]
         f = cfg.field(name)
+        if f.shape:   # a 2-D field: the strongest activity of each column over time
+            u = u.reshape(len(u), *f.shape).max(axis=1)
         T = len(u) * (dt_s if dt_s is not None else cfg.dt)
         lim = max(abs(u.min()), abs(u.max()), 1e-6)
+        n = u.shape[1]
         im = ax.imshow(u, origin="lower", aspect="auto", cmap="RdBu_r", vmin=-lim, vmax=lim,
-                       extent=(0, f.size, 0, T))
-        ax.contour(np.linspace(0.5, f.size - 0.5, f.size), np.linspace(0, T, len(u)), u,
+                       extent=(0, n, 0, T))
+        ax.contour(np.linspace(0.5, n - 0.5, n), np.linspace(0, T, len(u)), u,
                    levels=[f.threshold], colors="k", linewidths=0.8)
         ax.set_xticks([f.centre(p) for p in f.populations])
         ax.set_xticklabels(f.populations, rotation=60, ha="right", fontsize=7)

@@ -2,7 +2,8 @@
 
 A kernel is a function w(d) of the distance d between two neurons (in neurons, i.e. grid
 steps); `matrix(n)` turns it into the (n, n) interaction matrix of a field of n neurons, so the
-lateral input is f(u) @ W (the integral of Eq 1 as a sum over neurons, dx = 1).
+lateral input is f(u) @ W (the integral of Eq 1 as a sum over neurons, dx = 1); `matrix_at`
+does the same for neurons at any positions (a 2-D field: w of the Euclidean distance).
 
 - `gauss_global`: A exp(-d^2 / 2 sigma^2) - w_inhib  (000 Eq 2: local excitation, constant
   global inhibition: one winner, a decision field);
@@ -53,6 +54,12 @@ class KernelConfig:
     def matrix(self, n: int) -> np.ndarray:
         i = np.arange(n)
         return self.w(i[:, None] - i[None, :])
+
+    def matrix_at(self, coords: np.ndarray) -> np.ndarray:
+        """Interaction matrix between neurons at `coords` (n, dims): w of their Euclidean
+        distance; a 2-D field's kernel is the radial w(|x - x'|)."""
+        d = np.sqrt(((coords[:, None, :] - coords[None, :, :]) ** 2).sum(-1))
+        return self.w(d)
 
     def W_integral(self, a: float) -> float:
         """Amari's W(a) = integral_0^a w(x) dx (000 Eq 5), for gauss_global without cutoff."""

@@ -23,7 +23,9 @@ Hand actions (`do`), each shown to the robot's vision as the AOL_hand population
 - `handover PART`: side grip [side_PART], held out until the robot takes it (or `duration`);
 - `grip_above PART` / `grip_side PART`: the grip alone, for `duration`;
 - `place_back PART`: put the held part back [place_back];
-- `reach_hidden PART`: reach behind the occluder [reach_hidden]: the robot sees no grip; at
+- `reach PART`: a reach towards the part, the grip not yet seen [reach]; ends without effect
+  (a grip step usually follows);
+- `reach_hidden PART`: reach behind the occluder [reach]: the robot never sees the grip; at
   the end the hidden part is attached as with insert (000 Sec 5.2);
 - `hold_out_hand`: ask the robot for a piece [hold_out_hand] until it gives one;
 - `remove PART`: take an attached part off the construction [remove];
@@ -40,16 +42,16 @@ from dataclasses import dataclass, field
 
 from joint.world import PARTS, SUBGOALS, World
 
-HAND = ("insert", "handover", "grip_above", "grip_side", "place_back", "reach_hidden",
+HAND = ("insert", "handover", "grip_above", "grip_side", "place_back", "reach", "reach_hidden",
         "hold_out_hand", "remove", "hesitate")
 INSTANT = ("face", "occlude")
-NEEDS_PART = ("insert", "handover", "grip_above", "grip_side", "place_back", "reach_hidden",
-              "remove")
+NEEDS_PART = ("insert", "handover", "grip_above", "grip_side", "place_back", "reach",
+              "reach_hidden", "remove")
 AUS = ("AU1", "AU2", "AU4", "AU5", "AU7", "AU9", "AU12", "AU15", "AU20", "AU25", "AU26",
        "head_high", "hand_low")
 DEFAULT_S = {"insert": 4.0, "handover": 30.0, "grip_above": 2.0, "grip_side": 2.0,
-             "place_back": 1.0, "reach_hidden": 4.0, "hold_out_hand": 30.0, "remove": 1.5,
-             "hesitate": 3.0}
+             "place_back": 1.0, "reach": 1.5, "reach_hidden": 4.0, "hold_out_hand": 30.0,
+             "remove": 1.5, "hesitate": 3.0}
 TRIGGERS = ("previous", "started", "decided", "done", "expressed", "achieved")
 
 
@@ -122,7 +124,7 @@ class Partner:
             return "idle" if t - self.hand_free_since >= self.idle_after else None
         return {"insert": f"above_{s.part}", "grip_above": f"above_{s.part}",
                 "handover": f"side_{s.part}", "grip_side": f"side_{s.part}",
-                "place_back": "place_back", "reach_hidden": "reach_hidden",
+                "place_back": "place_back", "reach": "reach", "reach_hidden": "reach",
                 "hold_out_hand": "hold_out_hand", "remove": "remove",
                 "hesitate": "idle"}[s.do]
 

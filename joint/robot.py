@@ -102,7 +102,6 @@ class Robot:
         self.candidate: tuple[str | None, float] = (None, 0.0)
         self.cos_until: dict[str, float] = {}
         self._errs_active: set[str] = set()
-        self.aael = [p for p in arch.cfg.field("AEHA").populations]
 
     # -- perception ---------------------------------------------------------------------------
     def perceive(self, t: float) -> None:

@@ -83,18 +83,6 @@ class World:
         self.achieved.add(subgoal)
         self.log.append({"t": round(t, 2), "subgoal": subgoal, "by": by})
 
-    def take_from_partner(self, part: str) -> bool:
-        """The part leaves the partner's workspace (into his or the robot's hand)."""
-        if self.partner_hand == part:
-            self.partner_hand = None
-            return True
-        if self.partner[part] > 0:
-            self.partner[part] -= 1
-            if self.hidden[part] > self.partner[part]:
-                self.hidden[part] = self.partner[part]
-            return True
-        return False
-
     def partner_picks(self, part: str) -> bool:
         if self.partner_hand == part:
             return True

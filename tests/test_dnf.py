@@ -164,3 +164,45 @@ def test_shipped_architectures_load():
     with pytest.raises(ArchitectureError, match="unknown field"):
         from_dict({"fields": [{"name": "A", "populations": ["x"]}],
                    "connections": [{"source": "A.x", "target": "Q.y"}]})
+
+
+K2 = KernelConfig(A=1.0, sigma=2.0, w_inhib=0.2)
+
+
+def two_d(h, pops=("a", "b", "c", "d"), kernel=K2):
+    return Architecture(ArchitectureConfig(dt=1.0, fields=[FieldConfig(
+        name="M", shape=[20, 24], tau=5.0, h=h, beta=4.0, kernel=kernel,
+        populations=list(pops), pop_sigma=2.0)]))
+
+
+def test_2d_bump_forms_where_the_input_is_and_follows_the_regime():
+    for h, survives in ((-2.0, True), (-9.0, False)):
+        f = two_d(h)
+        f.set_input("s", "M@6.5,15.5", 12.0)
+        f.run(100, record=False)
+        u = f.field_u("M").reshape(20, 24)
+        r, c = np.nonzero(u > 0)
+        assert abs(r.mean() - 6) < 1 and abs(c.mean() - 15) < 1     # centred on the input
+        assert 0 < (u > 0).sum() < 60                                # localised, radial
+        assert abs(np.ptp(r) - np.ptp(c)) <= 1
+        f.set_input("s", None)
+        f.run(400, record=False)
+        assert ((f.field_u("M") > 0).sum() > 0) == survives, h
+
+
+def test_2d_populations_tile_the_field_and_decide():
+    f = two_d(-6.0, kernel=KernelConfig(A=3.0, sigma=2.0, w_inhib=0.4))
+    assert f.cfg.field("M").size == 480
+    f.set_input("x", "M.b", 9.0)
+    f.set_input("y", "M.c", 8.0)
+    f.run(200, record=False)
+    assert f.active("M") == ["b"] and f.winner("M") == "b"
+    centre = f.cfg.field("M").centre_xy("c")
+    assert np.allclose(centre, [15.0, 6.0])          # 2 x 2 grid of cells on 20 x 24
+
+
+def test_2d_shape_and_position_errors():
+    with pytest.raises(ArchitectureError, match="shape must be"):
+        from_dict({"fields": [{"name": "M", "shape": [4, 0]}]})
+    with pytest.raises(ArchitectureError, match="2-D"):
+        two_d(-2.0).set_input("s", "M@3", 1.0)

@@ -30,12 +30,12 @@ templates:
                    kernel: {kind: mexican_hat, A: 2.5, sigma: 2, A_inh: 1.2, sigma_inh: 5,
                             w_inhib: 0, cutoff: 6}}
 fields:
-  # observed hand actions of the partner (vision): grip types on each part, a reach whose end is hidden,
+  # observed hand actions of the partner (vision): grip types on each part, a reach whose grip is not (yet) seen,
   # placing back, removing a part, holding out the hand, no object-directed action (idle)
   - {<<: *several, name: AOL_hand, size: 190,
      populations: [above_wheel, side_wheel, above_nut, side_nut, above_col1, side_col1,
       above_col2, side_col2, above_col3, side_col3, above_col4, side_col4, above_top,
-      side_top, reach_hidden, place_back, remove, hold_out_hand, idle]}
+      side_top, reach, place_back, remove, hold_out_hand, idle]}
   # observed face (001 Fig 5): a face is there
   - {<<: *several, name: AOL_face, size: 10,
      populations: [face_detected]}
@@ -181,8 +181,9 @@ connections:
   - {source: AOL_hand.above_col4, target: ASHA.insert_col4, weight: 0.9}
   - {source: AOL_hand.side_col4, target: ASHA.handover_col4, weight: 0.9}
   - {source: [AOL_hand.above_top, AOL_hand.side_top], target: ASHA.place_top, weight: 0.9}
-  # an occluded reach (000 Sec 5.2) preshapes every chain; memory and task knowledge decide
-  - {source: AOL_hand.reach_hidden, target: ASHA, weight: 0.45}
+  # a reach without a seen grip (000 Sec 5.2: behind the box) preshapes every chain; memory and
+  # task knowledge decide
+  - {source: AOL_hand.reach, target: ASHA, weight: 0.45}
   - {source: OML_partner.wheel, target: [ASHA.insert_wheel, ASHA.handover_wheel], weight: 0.3}
   - {source: OML_partner.nut, target: [ASHA.insert_nut, ASHA.handover_nut], weight: 0.3}
   - {source: OML_partner.col1, target: [ASHA.insert_col1, ASHA.handover_col1], weight: 0.3}
