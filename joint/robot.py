@@ -150,7 +150,7 @@ class Robot:
                 x = act[0]
                 verb, _, part = x.partition("_")
                 if fld == "EML_execution":
-                    x = NAMES.get(x.split("_")[0], x).replace("wheel", "nut")
+                    x = NAMES.get(x.split("_")[0], x)
                 elif fld == "EML_means":
                     x = f"the {NAMES.get(part, part)}"
                 else:
