@@ -217,6 +217,11 @@ def test_joint_py_writes_timeline_summary_and_figures(tmp_path):
                        capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
     assert "unknown scenario 'nope'" in r.stderr and "exp3" in r.stderr
+    r = subprocess.run([sys.executable, str(ROOT / "joint.py"), "architecture=nope.yaml",
+                        f"hydra.run.dir={tmp_path / 'bad'}"], capture_output=True, text=True,
+                       cwd=ROOT, timeout=120)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert "nope.yaml" in r.stderr
 
 
 def test_same_seed_same_timeline():
