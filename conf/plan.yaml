@@ -12,6 +12,7 @@ offset_cm: 0.0
 planner:
   starts: 32
   iterations: 40
+  softmin: 0.02      # soft minimum over time (0: the paper's error at the min step alone)
   lr: 0.3
   optim: adam
 iis:

@@ -8,12 +8,17 @@ every step t the distance to the goal is
 
 and the step t* of minimum distance is the moment the plan reaches the goal. Its error d(t*) is
 back-propagated through the imagery to the IS only (weights frozen) and the IS updated. Many
-starts run as one batch. The paper used plain gradient descent, lr 0.2, 2000 iterations
-(`optim="sgd", lr=0.2, iterations=2000`); the default (Adam, lr 0.3, 40 iterations) finds the
-same plans in seconds. Converged starts are labelled by the primitive classifier and grouped
-into distinct plans; a start only counts as reaching the goal if its distance is within
-`tolerance` (0.003: with the goal perceived through the TPMs, imagery of the taught actions
-that reach `left` comes within 0.0006 of it, the others no closer than 0.007).
+starts run as one batch. The paper used plain gradient descent, lr 0.2, 2000 iterations, on the
+error at t* alone (`optim="sgd", lr=0.2, iterations=2000, softmin=0`); the default (Adam, lr
+0.3, 40 iterations) finds the same plans in seconds. It first descends a soft minimum over
+time, sum_t w_t d(t) with w = softmax(-d / T): near-minimal steps share the gradient, which
+smooths the landscape; T falls linearly from `softmin` to 0 over the first 3/4 of the
+iterations, and the last quarter refines the hard minimum (IIS map for `left`: 88 % of the 121
+starts reach RL or UL, 57 % with the hard minimum throughout; see README). The reported
+distance is always the hard minimum d(t*). Converged starts are labelled by the primitive
+classifier and grouped into distinct plans; a start only counts as reaching the goal if its
+distance is within `tolerance` (0.003: with the goal perceived through the TPMs, imagery of the
+taught actions that reach `left` comes within 0.0006 of it, the others no closer than 0.007).
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ class PlannerConfig:
     weights: dict[str, float] = field(default_factory=lambda: {"P": 1.0, "Vd": 1.0, "Vv": 1.0})
     tolerance: float = 0.003   # a plan reaches the goal when its min distance is below this
     min_step: int = 10         # the goal is looked for from this step of the imagery on
+    softmin: float = 0.02      # initial temperature of the soft minimum over time; 0: hard min
     steps: int = 0             # imagery length; 0: the longest learned action
     seed: int = 0
 
@@ -49,6 +55,8 @@ class PlannerConfig:
             p.append(f"planner.iterations must be >= 0, got {self.iterations}")
         if self.lr <= 0:
             p.append(f"planner.lr must be > 0, got {self.lr}")
+        if self.softmin < 0:
+            p.append(f"planner.softmin must be >= 0, got {self.softmin}")
         if self.optim not in ("adam", "sgd"):
             p.append(f"planner.optim must be adam or sgd, got {self.optim!r}")
         bad = set(self.weights) - set(MODALITIES)
@@ -78,9 +86,12 @@ def goal_distance(brain: Brain, y_o: torch.Tensor, goal: dict[str, torch.Tensor]
 
 
 def min_distance_loss(brain: Brain, goal: dict[str, torch.Tensor], weights: dict[str, float],
-                      min_step: int):
+                      min_step: int, softmin: float = 0.0):
     """loss_fn for `MTRNN.closed_loop_is_grad`: each imagery's distance at its own step of
-    minimum distance (from `min_step` on), and its gradient, which is nonzero at that step only."""
+    minimum distance (from `min_step` on), and the gradient that the IS descends: with
+    `softmin` 0 that of d(t*), nonzero at t* only (the paper); otherwise that of the soft
+    minimum L = sum_t w_t d(t), w = softmax(-d / softmin), dL/dd(t) = w_t (1 - (d(t) - L) /
+    softmin)."""
     refs, s = [], 0
     for k, n in zip(MODALITIES, brain.sizes, strict=True):
         refs.append((k, s, n, brain.maps[k].ref))
@@ -92,8 +103,21 @@ def min_distance_loss(brain: Brain, goal: dict[str, torch.Tensor], weights: dict
         d = sum(weights.get(k, 0.0) * ((dec[k] - goal[k].to(y_o)) ** 2).mean(-1)
                 for k, *_ in refs)                       # (T, B)
         best, t_star = d[min_step:].min(0)
-        t_star = t_star + min_step
         grad = torch.zeros_like(y_o)
+        if softmin > 0:
+            dd = d[min_step:]
+            p = torch.softmax(-dd / softmin, 0)                 # (T', B)
+            soft = (p * dd).sum(0)
+            dl = p * (1 - (dd - soft) / softmin)                # dL/dd(t)
+            for k, a, n, ref in refs:
+                w = weights.get(k, 0.0)
+                if w:
+                    ref = ref.to(y_o)
+                    diff = dec[k][min_step:] - goal[k].to(y_o)  # (T', B, dim)
+                    grad[min_step:, :, a:a + n] = ((2 * w / ref.shape[1]) * dl[..., None]
+                                                   * diff) @ ref.T
+            return best, grad
+        t_star = t_star + min_step
         b = torch.arange(B)
         for k, a, n, ref in refs:
             w = weights.get(k, 0.0)
@@ -155,9 +179,10 @@ def search(brain: Brain, goal: dict[str, torch.Tensor], cfg: PlannerConfig,
     x0 = brain.x0.to(dt).expand(B, -1)
     opt = (torch.optim.Adam([z], lr=cfg.lr) if cfg.optim == "adam"
            else torch.optim.SGD([z], lr=cfg.lr))
-    loss_fn = min_distance_loss(brain, goal, cfg.weights, cfg.min_step)
     history = []
-    for _ in range(cfg.iterations):
+    for k in range(cfg.iterations):
+        temp = cfg.softmin * max(0.0, 1 - k / (0.75 * cfg.iterations))
+        loss_fn = min_distance_loss(brain, goal, cfg.weights, cfg.min_step, temp)
         best, grad, _ = model.closed_loop_is_grad(z.detach(), mode, x0, steps, loss_fn)
         z.grad = grad
         opt.step()
