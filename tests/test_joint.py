@@ -230,3 +230,13 @@ def test_same_seed_same_timeline():
     strip = lambda t: {k: v for k, v in t.items() if k != "wall_s"}   # noqa: E731
     assert strip(a) == strip(b)
     assert np.isfinite([d["t"] for d in a["decisions"]]).all()
+
+
+def test_decisions_survive_field_noise():
+    # seeded white noise (std 0.05) on every field: the same decisions in every scenario
+    noisy = load(ARCHITECTURE)
+    for f in noisy.fields:
+        f.noise = 0.05
+    for p in SCENARIOS:
+        tl, _ = run(load_scenario(p), arch_cfg=noisy, seed=1, record=False)
+        assert all(tl["reproduced"].values()), (p.stem, tl["reproduced"])
