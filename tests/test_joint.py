@@ -240,3 +240,15 @@ def test_decisions_survive_field_noise():
     for p in SCENARIOS:
         tl, _ = run(load_scenario(p), arch_cfg=noisy, seed=1, record=False)
         assert all(tl["reproduced"].values()), (p.stem, tl["reproduced"])
+
+
+def test_partner_holding_out_his_hand_gets_the_piece_he_needs():
+    # 000 Table 1 A2: the partner asks (holds out his hand); his next sub-goal is his wheel
+    cfg = ScenarioConfig(name="ask", world=WorldConfig(robot={"wheel": 1, "nut": 1},
+                                                       achieved=["base", "wheel_R"]),
+                         partner=[StepConfig(do="hold_out_hand", at=0.5),
+                                  StepConfig(do="insert", part="wheel", after="done:give_wheel",
+                                             delay=0.5)], end_s=20)
+    tl, _ = run(cfg, record=False)
+    assert decisions(tl)[0] == "give_wheel"
+    assert [a["subgoal"] for a in tl["achieved"]] == ["wheel_H"]
