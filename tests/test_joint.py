@@ -252,3 +252,23 @@ def test_partner_holding_out_his_hand_gets_the_piece_he_needs():
     tl, _ = run(cfg, record=False)
     assert decisions(tl)[0] == "give_wheel"
     assert [a["subgoal"] for a in tl["achieved"]] == ["wheel_H"]
+
+
+def test_partner_script_shows_hand_actions_and_interrupts():
+    from joint.partner import Partner
+
+    class NoRobot:
+        decisions, done, expression = [], [], None
+
+    w = World(WorldConfig(partner={"wheel": 1}))
+    p = Partner([StepConfig(do="reach", part="wheel", at=0.0, duration=1.0),
+                 StepConfig(do="insert", part="wheel", duration=4.0),
+                 StepConfig(do="place_back", part="wheel", at=2.0, interrupt=True)], w)
+    seen = {}
+    for k in range(120):
+        t = k * 0.05
+        p.step(t, NoRobot())
+        seen.setdefault(p.hand_population(t), t)
+    assert seen["reach"] == 0.0 and 1.0 <= seen["above_wheel"] < 1.1
+    assert 2.0 <= seen["place_back"] < 2.1               # the insertion is interrupted
+    assert "wheel_H" not in w.achieved and w.partner["wheel"] == 1
