@@ -113,7 +113,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
                                    modes=tuple(cfg.data.modes))
              if not (d.mode == "self" and d.action in cfg.data.observe_only)]
     ckpt = run_dir / "checkpoint"
-    resume_tensors, resume_meta = None, None
+    resume_tensors, resume_meta, init_from = None, None, None
     if cfg.resume:
         src = Path(cfg.resume_dir) if cfg.resume_dir else (outputs or run_dir.parent) / "latest"
         brain, resume_tensors, resume_meta = Brain.load(src.resolve() / "checkpoint",
@@ -125,6 +125,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
     elif cfg.init_from:
         src = Path(cfg.init_from)
         src = src / "checkpoint" if (src / "checkpoint.json").exists() else src
+        init_from = str(src.resolve().parent)     # the run continued (outputs/latest resolved)
         base, _, _ = Brain.load(src.resolve(), expect=cfg.model)
         brain = extend(base, demos)
         batch = make_batch(demos, brain.maps, brain.actions)
@@ -163,7 +164,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         "wall_s": history["wall_s"], "epoch_at_target": history["epoch_at_target"],
         "wall_s_at_target": history.get("wall_s_at_target"),
         "target_mse": cfg.loop.target_mse, "actions": brain.actions,
-        "init_from": cfg.init_from,
+        "init_from": init_from,
         "is": {a: brain.is_of(a).tolist() for a in brain.actions},
         "tpm": {k: {"quantisation_error": brain.maps[k].quantisation_error(x),
                     "topographic_error": brain.maps[k].topographic_error(x)}

@@ -37,6 +37,10 @@ def _exec(s: dict, actions) -> str:
 
 def report(outputs: Path) -> str:
     first, second = newest(outputs, "_train"), newest(outputs, "_imitate_rl")
+    base = Path(second["init_from"]) / "summary.json" if second and second.get("init_from") \
+        else None
+    if base is not None and base.exists():     # the first training the imitation continued
+        first = json.loads(base.read_text()) | {"_dir": str(base.parent)}
     plan = newest(outputs, "_plan_left")
     rows = [("quantity", "paper", "ours")]
 
