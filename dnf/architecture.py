@@ -184,10 +184,6 @@ class Architecture:
             f = torch.where(self.step_out, (u > self.thr).to(u.dtype), f, out=out)
         return f
 
-    def gates(self) -> torch.Tensor:
-        """g_j: which populations are suprathreshold now (their peak u above threshold)."""
-        return (self.u[self.pop_idx].amax(-1) > self.pop_thr).to(self.dtype)
-
     def step(self) -> None:
         u, lat = self.u, self._lat
         self.output(u, out=self._f)
@@ -232,19 +228,20 @@ class Architecture:
     def field_u(self, name: str) -> np.ndarray:
         return self.u[self.slices[name]].numpy().copy()
 
-    def _peaks(self, field: str) -> tuple[np.ndarray, int]:
+    def _above(self, field: str) -> np.ndarray:
+        """Each population's peak u minus its threshold (> 0: suprathreshold, the gate g_j)."""
         a, b = self.pop_range[field]
-        return (self.u[self.pop_idx[a:b]].amax(-1) - self.pop_thr[a:b]).numpy(), a
+        return (self.u[self.pop_idx[a:b]].amax(-1) - self.pop_thr[a:b]).numpy()
 
     def active(self, field: str) -> list[str]:
         """The populations of `field` that are suprathreshold now."""
-        above, _ = self._peaks(field)
+        above = self._above(field)
         pops = self.cfg.field(field).populations
         return [pops[i] for i in np.nonzero(above > 0)[0]]
 
     def winner(self, field: str) -> str | None:
         """The most active suprathreshold population of a decision field, or None."""
-        above, _ = self._peaks(field)
+        above = self._above(field)
         if not len(above) or above.max() <= 0:
             return None
         return self.cfg.field(field).populations[int(above.argmax())]

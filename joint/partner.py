@@ -53,6 +53,11 @@ DEFAULT_S = {"insert": 4.0, "handover": 30.0, "grip_above": 2.0, "grip_side": 2.
              "place_back": 1.0, "reach": 1.5, "reach_hidden": 4.0, "hold_out_hand": 30.0,
              "remove": 1.5, "hesitate": 3.0}
 TRIGGERS = ("previous", "started", "decided", "done", "expressed", "achieved")
+# what the robot's vision shows of each hand action (an AOL_hand population; {part} filled in)
+SEEN_AS = {"insert": "above_{part}", "grip_above": "above_{part}", "handover": "side_{part}",
+           "grip_side": "side_{part}", "place_back": "place_back", "reach": "reach",
+           "reach_hidden": "reach", "hold_out_hand": "hold_out_hand", "remove": "remove",
+           "hesitate": "idle"}
 
 
 @dataclass
@@ -122,11 +127,7 @@ class Partner:
         s = self.current
         if s is None:
             return "idle" if t - self.hand_free_since >= self.idle_after else None
-        return {"insert": f"above_{s.part}", "grip_above": f"above_{s.part}",
-                "handover": f"side_{s.part}", "grip_side": f"side_{s.part}",
-                "place_back": "place_back", "reach": "reach", "reach_hidden": "reach",
-                "hold_out_hand": "hold_out_hand", "remove": "remove",
-                "hesitate": "idle"}[s.do]
+        return SEEN_AS[s.do].format(part=s.part)
 
     def offering(self) -> str | None:
         """The part the partner holds out to the robot, if any."""

@@ -102,6 +102,9 @@ class Robot:
         self.candidate: tuple[str | None, float] = (None, 0.0)
         self.cos_until: dict[str, float] = {}
         self._errs_active: set[str] = set()
+        self.au_field = {a: f.name for f in arch.cfg.fields if f.name.startswith("AOL_")
+                         for a in f.populations}      # which AOL field shows each action unit
+        self.subgoals = arch.cfg.field("CSGL_done").populations
 
     # -- perception ---------------------------------------------------------------------------
     def perceive(self, t: float) -> None:
@@ -113,15 +116,13 @@ class Robot:
         if aus is not None:
             want["face"] = ("AOL_face.face_detected", c.vision)
             for a in aus:
-                fld = next(f.name for f in self.arch.cfg.fields
-                           if f.name.startswith("AOL_") and a in f.populations)
-                want[f"au.{a}"] = (f"{fld}.{a}", c.vision)
+                want[f"au.{a}"] = (f"{self.au_field[a]}.{a}", c.vision)
         for side, fld in (("robot", "OML_robot"), ("partner", "OML_partner")):
             for part in PARTS:
                 s = self.world.seen(side, part)
                 if s is not None:
                     want[f"{fld}.{part}"] = (f"{fld}.{part}", c.vision if s else -c.erase)
-        for sg in self.arch.cfg.field("CSGL_done").populations:
+        for sg in self.subgoals:
             want[f"done.{sg}"] = (f"CSGL_done.{sg}",
                                   c.vision if sg in self.world.achieved else -c.erase)
         want["resting_face"] = ("AEFA.neutral", c.resting_face)
