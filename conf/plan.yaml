@@ -9,6 +9,8 @@ name: plan
 checkpoint: outputs/latest
 execute: true
 offset_cm: 0.0
+feedback: [0.5, 0.5, 0.5]   # share of the real P, Vd, Vv codes while acting (1: the paper's)
+lead: 0.5                   # servo-lag lead on the arm targets (0: the paper's literal rule)
 planner:
   starts: 32
   iterations: 40

@@ -50,6 +50,8 @@ class EvalConfig:
     noise: float = 0.005
     recognize: bool = True   # IS inference on the demonstrator's sequences of learned actions
     lead: float = 0.5        # servo-lag lead of executed arm targets (mtrnn.execute; 0: none)
+    # share of the real P, Vd, Vv codes in the input while acting (mtrnn.execute.FEEDBACK)
+    feedback: list[float] = field(default_factory=lambda: [0.5, 0.5, 0.5])
 
 
 @dataclass
@@ -86,6 +88,9 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"data.observe_only {bad} must also be in data.actions")
     if cfg.resume and cfg.init_from:
         problems.append("resume and init_from exclude each other")
+    if len(cfg.eval.feedback) != 3 or not all(0 <= v <= 1 for v in cfg.eval.feedback):
+        problems.append(f"eval.feedback must be three shares in [0, 1] (P, Vd, Vv), got "
+                        f"{list(cfg.eval.feedback)}")
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
     return problems
@@ -223,7 +228,7 @@ def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) ->
             f"demonstrator sequences ({r['wall_s']:.1f} s)")
     if ev.execute:
         table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise,
-                              lead=ev.lead)
+                              feedback=tuple(ev.feedback), lead=ev.lead)
         out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}
         log("executed in the simulator (seeded noise):\n" + format_table(table))
     return out

@@ -1,8 +1,9 @@
 """Acting in the simulator with a trained MTRNN (Arie et al. 2011 Sec 2.2.1, sensory-guided mode).
 
 Each control step the robot's real P, Vd, Vv are encoded by the TPMs and fed to the network in
-self mode; the decoded prediction P_hat(t+1) (Eq 2) becomes the arm's next position target. The
-outcome is judged from the block's pose by the world's own check (`robots.outcome.judge`).
+self mode (by default mixed half and half with its own last prediction, see `FEEDBACK`); the
+decoded prediction P_hat(t+1) (Eq 2) becomes the arm's next position target. The outcome is
+judged from the block's pose by the world's own check (`robots.outcome.judge`).
 """
 
 from __future__ import annotations
@@ -17,6 +18,11 @@ from robots.env import EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
 
 LEAD = 0.5   # measured: 25/45 and 24/45 successes over two noise seeds, against 21 and 18 at 0
+#: Share of the real sensors' codes in the input while acting, the rest the network's own
+#: prediction. Measured on the same model and noise seeds 0 / 1 (successes of 45): 1 (the
+#: paper's literal sensory-guided mode) 26 / 28, 0.7 (the training mix) 33 / 34, 0.5 36 / 36,
+#: 0.4 - / 32, 0.3 31 / -, 0 (imagery played on the arms) 34 / -.
+FEEDBACK = (0.5, 0.5, 0.5)
 
 
 @dataclass
@@ -31,11 +37,13 @@ class Execution:
 @torch.no_grad()
 def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: float = 0.0,
             steps: int = 150, seed: int | None = None,
-            feedback: tuple[float, float, float] = (1.0, 1.0, 1.0),
+            feedback: tuple[float, float, float] = FEEDBACK,
             lead: float = LEAD) -> Execution:
     """Act from one IS. `feedback` is, per modality (P, Vd, Vv), the share of the real sensor's
     code in the network's input, the rest being its own prediction: (1, 1, 1) is the paper's
-    sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms. The arm target is
+    sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms, the default half and
+    half keeps the real world in the loop while damping the drift a purely real input causes
+    (training mixes 70 % real input likewise, `loop.open_ratio`). The arm target is
     P_hat(t+1) + lead (P_hat(t+1) - P(t)): the position servos lag about a control step behind
     their target, and the network predicts the *measured* posture, so a lead term makes the
     measured posture land on the prediction (lead 0 is the paper's literal rule)."""
@@ -62,7 +70,7 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
 
 def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
                   noise: float = 0.01, seed: int = 0,
-                  feedback: tuple[float, float, float] = (1.0, 1.0, 1.0),
+                  feedback: tuple[float, float, float] = FEEDBACK,
                   lead: float = LEAD) -> dict[str, dict]:
     """Execute each learned action at each offset, `trials` times with seeded sensor and
     actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}."""
@@ -101,9 +109,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--lead", type=float, default=LEAD,
                     help="servo-lag lead on the arm target (0: P_hat as is, the paper's rule)")
-    ap.add_argument("--feedback", default="1,1,1",
-                    help="share of the real P,Vd,Vv in the input (1,1,1: sensory-guided, the "
-                         "paper's; 0,0,0: imagery played on the arms)")
+    ap.add_argument("--feedback", default=",".join(f"{v:g}" for v in FEEDBACK),
+                    help="share of the real P,Vd,Vv in the input (default %(default)s; 1,1,1: "
+                         "only the real sensors, the paper's; 0,0,0: imagery played on the arms)")
     a = ap.parse_args(argv)
     from mtrnn.checkpoint import CheckpointError
     from mtrnn.plan_app import load_brain
@@ -112,8 +120,8 @@ def main(argv: list[str] | None = None) -> None:
     except CheckpointError as e:
         raise SystemExit(f"python -m mtrnn.execute: error: {e}") from None
     fb = tuple(float(v) for v in a.feedback.split(","))
-    if len(fb) != 3:
-        ap.error("--feedback takes three numbers, e.g. 1,1,1")
+    if len(fb) != 3 or not all(0 <= v <= 1 for v in fb):
+        ap.error("--feedback takes three shares in [0, 1], e.g. 0.5,0.5,0.5")
     table = success_table(brain, a.actions or brain.actions, tuple(a.offsets), a.trials,
                           a.noise, a.seed, fb, a.lead)
     print(format_table(table))

@@ -39,6 +39,9 @@ class PlanApp:
     iis: IISConfig = field(default_factory=IISConfig)
     execute: bool = True
     offset_cm: float = 0.0
+    # how plans are acted out (as train.py's eval.feedback / eval.lead; see mtrnn.execute)
+    feedback: list[float] = field(default_factory=lambda: [0.5, 0.5, 0.5])
+    lead: float = 0.5
 
 
 def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
@@ -51,6 +54,9 @@ def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
 
 def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
     problems = cfg.goal.validate() + cfg.planner.validate()
+    if len(cfg.feedback) != 3 or not all(0 <= v <= 1 for v in cfg.feedback):
+        problems.append(f"feedback must be three shares in [0, 1] (P, Vd, Vv), got "
+                        f"{list(cfg.feedback)}")
     if problems:
         raise ValueError("; ".join(problems))
     t0 = time.perf_counter()
@@ -76,7 +82,7 @@ def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
                 f"{cfg.planner.starts} starts)")
         if cfg.execute:
             ex = execute(brain, torch.tensor(p["is"]), env, cfg.offset_cm,
-                         steps=p["t_star"] + 15)
+                         steps=p["t_star"] + 15, feedback=tuple(cfg.feedback), lead=cfg.lead)
             p["executed_outcome"] = ex.outcome.label
             p["executed_outcome_ok"] = reached(cfg.goal, ex.outcome, ex.block)
             p["final_block_y"] = float(ex.block[-1, 1])

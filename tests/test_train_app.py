@@ -100,10 +100,11 @@ def test_other_model_size_is_refused(first_run):
 
 
 def test_bad_values_fail_before_training(tmp_path):
-    with pytest.raises(ValueError, match="optim.lr must be > 0.*unknown actions"):
+    with pytest.raises(ValueError, match="optim.lr must be > 0.*unknown actions.*eval.feedback"):
         cfg = quick()
         cfg.optim.lr = -1
         cfg.data.actions = ["RK", "ZZ"]
+        cfg.eval.feedback = [0.5, 1.5]
         run(cfg, tmp_path / "x", log=lambda *_: None)
     assert not (tmp_path / "x").exists()
 
