@@ -46,6 +46,23 @@ def test_imagery_regenerates_the_teaching_sequence(brain, teaching, action):
     assert brain.classifier(img) == action
 
 
+def test_trained_actions_are_enacted_in_the_simulator(brain):
+    """Acting in MuJoCo from each learned IS (offsets -2..+2 cm, seeded sensor and actuator
+    noise): the shipped execution (half real, half predicted input) reaches the action's outcome
+    in at least 12 of 15 runs (the regression model: 13) and more often than feeding back only
+    the real sensors (the paper's literal mode; the regression model: 10)."""
+    from mtrnn.execute import success_table
+
+    def ok(**kw):
+        table = success_table(brain, brain.actions, trials=1, noise=0.005, **kw)
+        return sum(r["ok"] for r in table.values()), table
+
+    mixed, table = ok()
+    real, _ = ok(feedback=(1.0, 1.0, 1.0))
+    assert mixed >= 12, table
+    assert mixed > real, (mixed, real)
+
+
 def test_the_novel_action_is_not_regenerated(brain, teaching):
     """RL was never trained: no learned IS imagines it, and the checkpoint refuses to name one."""
     with pytest.raises(KeyError, match="not learned"):
