@@ -1,6 +1,8 @@
 """Planning by initial-state search: the hand-written IS gradient, and the search finding the
 learned ways to a goal with the committed regression model (RK, UK, UL)."""
 
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -115,3 +117,21 @@ def test_left_goal_is_reached_by_ul_and_executed(brain):
     plan = res["plans"][labels.index("UL")]
     ex = execute(brain, torch.tensor(plan["is"]), Hoap3Env(), 0.0, steps=plan["t_star"] + 15)
     assert reached(g, ex.outcome, ex.block), ex.outcome
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["goal=nowhere"], "unknown goal 'nowhere'; goals: held_up, knocked_right, left"),
+    (["model.n_fast=64"], "another model size (n_fast: checkpoint 100 vs config 64)"),
+    (["feedback=[2,0,0]"], "feedback must be three shares in [0, 1]"),
+])
+def test_plan_py_bad_input_is_one_line(tmp_path, args, needle):
+    """plan.py refuses an unknown goal (listing the goals there are), a checkpoint of another
+    model size and a bad execution setting, each with one line and exit status 2."""
+    r = subprocess.run([sys.executable, str(ROOT / "plan.py"), *args,
+                        f"checkpoint={ROOT / 'tests/data/regression'}",
+                        f"hydra.run.dir={tmp_path / 'run'}"], capture_output=True, text=True,
+                       cwd=ROOT, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert needle in r.stderr
+    assert not (tmp_path / "run" / "summary.json").exists()
