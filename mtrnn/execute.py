@@ -9,6 +9,7 @@ judged from the block's pose by the world's own check (`robots.outcome.judge`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -109,6 +110,10 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--lead", type=float, default=LEAD,
                     help="servo-lag lead on the arm target (0: P_hat as is, the paper's rule)")
+    ap.add_argument("--figure", metavar="PNG",
+                    help="instead of the table: draw the block's course for each action at "
+                         "offsets -2 and 0 cm (noise-free), taught vs executed with --feedback "
+                         "and with the all-real input")
     ap.add_argument("--feedback", default=",".join(f"{v:g}" for v in FEEDBACK),
                     help="share of the real P,Vd,Vv in the input (default %(default)s; 1,1,1: "
                          "only the real sensors, the paper's; 0,0,0: imagery played on the arms)")
@@ -122,9 +127,37 @@ def main(argv: list[str] | None = None) -> None:
     fb = tuple(float(v) for v in a.feedback.split(","))
     if len(fb) != 3 or not all(0 <= v <= 1 for v in fb):
         ap.error("--feedback takes three shares in [0, 1], e.g. 0.5,0.5,0.5")
+    if a.figure:
+        courses_figure(brain, a.actions or brain.actions, fb, a.lead).savefig(a.figure, dpi=100)
+        print(f"wrote {a.figure}")
+        return
     table = success_table(brain, a.actions or brain.actions, tuple(a.offsets), a.trials,
                           a.noise, a.seed, fb, a.lead)
     print(format_table(table))
+
+
+def courses_figure(brain: Brain, actions: list[str], feedback: tuple[float, float, float],
+                   lead: float = LEAD, offsets=(-2.0, 0.0)):
+    """`mtrnn.figures.execution_courses` for each action and offset, noise-free: the taught
+    sequence (where one was recorded) and executions with `feedback` and with the real input."""
+    from mtrnn.figures import execution_courses
+    from robots.demos import load_demos
+
+    root = Path(__file__).resolve().parent.parent / "data" / "demos"
+    taught = {(d.action, d.offset_cm): d.block for d in load_demos(root, modes=("self",))}
+    env = Hoap3Env()
+    panels = []
+    for act in actions:
+        for off in offsets:
+            runs = {}
+            for label, fb in ((f"feedback {','.join(f'{v:g}' for v in feedback)}", feedback),
+                              ("all-real input", (1.0, 1.0, 1.0))):
+                ex = execute(brain, brain.is_of(act), env, off, steps=brain.lengths[act],
+                             feedback=fb, lead=lead)
+                runs[f"{label}: {ex.outcome.label}"] = ex.block
+            panels.append({"title": f"{act} at {off:+g} cm", "runs": runs,
+                           "taught": taught.get((act, off))})
+    return execution_courses(panels)
 
 
 if __name__ == "__main__":

@@ -37,6 +37,31 @@ def time_courses(brain, demos: list) -> matplotlib.figure.Figure:  # noqa: F821
     return fig
 
 
+def execution_courses(panels: list[dict]) -> matplotlib.figure.Figure:  # noqa: F821
+    """Block trajectories of executed actions beside the taught one: per panel {"title",
+    "taught": (T, 7) block poses or None, "runs": {label: (T, 7)}}; rows: the block's sideways
+    position y (left is up) and its height z above the start, in cm."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, len(panels), figsize=(3.2 * len(panels), 4.8), sharex=True,
+                             squeeze=False)
+    for j, p in enumerate(panels):
+        runs = ({"taught": p["taught"]} if p["taught"] is not None else {}) | p["runs"]
+        for label, b in runs.items():
+            style = dict(color="k", ls="--", lw=0.9) if label == "taught" else {}
+            axes[0, j].plot(100 * b[:, 1], label=label, **style)
+            axes[1, j].plot(100 * (b[:, 2] - b[0, 2]), label=label, **style)
+        axes[0, j].set_title(p["title"], fontsize=9)
+        axes[0, j].legend(fontsize=6)
+        axes[1, j].set_xlabel("step")
+    axes[0, 0].set_ylabel("block y (cm)")
+    axes[1, 0].set_ylabel("block z - start (cm)")
+    fig.tight_layout()
+    return fig
+
+
 def retina_strip(imagined: np.ndarray, real: np.ndarray, every: int = 15) -> np.ndarray:
     """(3, H, W) image: imagined retina frames on top, the real ones below, every `every` steps."""
     from robots.pictures import retina_rgb
