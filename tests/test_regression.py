@@ -49,8 +49,9 @@ def test_imagery_regenerates_the_teaching_sequence(brain, teaching, action):
 def test_trained_actions_are_enacted_in_the_simulator(brain):
     """Acting in MuJoCo from each learned IS (offsets -2..+2 cm, seeded sensor and actuator
     noise): the shipped execution (half real, half predicted input) reaches the action's outcome
-    in at least 12 of 15 runs (the regression model: 13) and more often than feeding back only
-    the real sensors (the paper's literal mode; the regression model: 10)."""
+    in at least 11 of 15 runs and more often than feeding back only the real sensors (the
+    paper's literal mode). The regression model on noise seeds 0, 1, 2: 13, 14, 14 against 10,
+    9, 8; the margin allows for another CPU's rounding changing a run or two."""
     from mtrnn.execute import success_table
 
     def ok(**kw):
@@ -59,7 +60,7 @@ def test_trained_actions_are_enacted_in_the_simulator(brain):
 
     mixed, table = ok()
     real, _ = ok(feedback=(1.0, 1.0, 1.0))
-    assert mixed >= 12, table
+    assert mixed >= 11, table
     assert mixed > real, (mixed, real)
 
 
