@@ -6,7 +6,6 @@ value of the wrong type fails before anything runs. `run(cfg, run_dir)` is plain
 
 from __future__ import annotations
 
-import json
 import os
 import time
 from dataclasses import asdict, dataclass, field
@@ -16,7 +15,7 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain, TPMConfig
-from mtrnn.checkpoint import CheckpointError
+from mtrnn.checkpoint import CheckpointError, write_json
 from mtrnn.data import MODALITIES, make_batch
 from mtrnn.model import MTRNNConfig
 from mtrnn.trainer import (
@@ -181,7 +180,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
                        {"hparam/mse": mse, "hparam/is_map_x": summary["is_map"]["share"]["X"]},
                        run_name=".")
     writer.close()
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    write_json(run_dir / "summary.json", summary)
     if outputs is not None:
         point_latest(outputs, run_dir)
     return summary

@@ -34,6 +34,12 @@ def _atomic_write(path: Path, data: bytes) -> None:
     os.replace(tmp, path)
 
 
+def write_json(path: Path | str, data: dict) -> None:
+    """Write a JSON file (a run's summary.json) atomically: a reader or a rerun never meets
+    half a file, and the old one is replaced only once the new one is whole."""
+    _atomic_write(Path(path), (json.dumps(data, indent=1) + "\n").encode())
+
+
 def save(path: Path | str, tensors: dict[str, torch.Tensor], meta: dict) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -8,7 +8,6 @@ an 11 x 11 grid of starts. Writes summary.json and TensorBoard figures into the 
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,6 +16,7 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain
+from mtrnn.checkpoint import write_json
 from mtrnn.figures import log_figure
 from mtrnn.model import MTRNNConfig
 from mtrnn.planner import PlannerConfig, goal_distance, goal_of, grid_starts, search
@@ -112,7 +112,7 @@ def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
     writer.close()
     summary["wall_s"] = time.perf_counter() - t0
     run_dir.mkdir(parents=True, exist_ok=True)
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    write_json(run_dir / "summary.json", summary)
     return summary
 
 
