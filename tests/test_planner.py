@@ -98,20 +98,20 @@ def test_unreachable_goal_is_not_reported_reached(brain):
     assert not any(res["reached"]) and min(res["distance"]) > 0.003
 
 
-def test_left_goal_is_reached_by_ul_and_executed(brain):
-    """The regression model was taught RK, UK, UL: for `left` the search finds UL (and RL from
-    the RL region its IS map grew without being taught, never RK or UK), and enacting the UL
-    plan in MuJoCo leaves the block in the left region. Run with the paper's hard minimum
-    (softmin 0): which of the UL starts that imagine the goal equally well is enacted decides
-    the outcome by millimetres (with the default soft minimum this model's chosen UL start
-    leaves the block at y 0.037, short of 0.05; see README)."""
+@pytest.mark.parametrize("softmin", [PlannerConfig().softmin, 0.0])
+def test_left_goal_is_reached_by_ul_and_executed(brain, softmin):
+    """The regression model was taught RK, UK, UL: for `left` the search (plan.py's 32 starts,
+    with the shipped soft minimum and with the paper's hard one) finds UL (and RL from the RL
+    region its IS map grew without being taught, never RK or UK), and enacting the UL plan in
+    MuJoCo leaves the block in the left region (y 0.052 m for both; with the all-real input the
+    soft-minimum plan stops at 0.037, see README)."""
     from mtrnn.execute import execute
     from robots.env import Hoap3Env
     from robots.goal import reached
 
     g = GoalConfig()
-    res = search(brain, goal_of(goal_observation(g), brain), PlannerConfig(starts=16,
-                                                                            softmin=0.0))
+    res = search(brain, goal_of(goal_observation(g), brain), PlannerConfig(starts=32,
+                                                                            softmin=softmin))
     labels = [p["label"] for p in res["plans"]]
     assert "UL" in labels and set(labels) <= {"UL", "RL"}
     plan = res["plans"][labels.index("UL")]
