@@ -17,6 +17,7 @@ import torch
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError, write_json
 from mtrnn.data import MODALITIES, make_batch
+from mtrnn.execute import FEEDBACK, LEAD, feedback_problems, format_table, success_table
 from mtrnn.model import MTRNNConfig
 from mtrnn.trainer import (
     LoopConfig,
@@ -48,9 +49,9 @@ class EvalConfig:
     trials: int = 3
     noise: float = 0.005
     recognize: bool = True   # IS inference on the demonstrator's sequences of learned actions
-    lead: float = 0.5        # servo-lag lead of executed arm targets (mtrnn.execute; 0: none)
+    lead: float = LEAD       # servo-lag lead of executed arm targets (mtrnn.execute; 0: none)
     # share of the real P, Vd, Vv codes in the input while acting (mtrnn.execute.FEEDBACK)
-    feedback: list[float] = field(default_factory=lambda: [0.5, 0.5, 0.5])
+    feedback: list[float] = field(default_factory=lambda: list(FEEDBACK))
 
 
 @dataclass
@@ -87,9 +88,7 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"data.observe_only {bad} must also be in data.actions")
     if cfg.resume and cfg.init_from:
         problems.append("resume and init_from exclude each other")
-    if len(cfg.eval.feedback) != 3 or not all(0 <= v <= 1 for v in cfg.eval.feedback):
-        problems.append(f"eval.feedback must be three shares in [0, 1] (P, Vd, Vv), got "
-                        f"{list(cfg.eval.feedback)}")
+    problems += feedback_problems("eval.feedback", cfg.eval.feedback)
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
     return problems
@@ -194,7 +193,6 @@ def _tpm_data(demos) -> dict:
 
 
 def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) -> dict:
-    from mtrnn.execute import format_table, success_table
     from mtrnn.figures import log_figure, retina_strip, time_courses
     from mtrnn.ismap import figure, is_map
 

@@ -26,6 +26,13 @@ LEAD = 0.5   # measured: 25/45 and 24/45 successes over two noise seeds, against
 FEEDBACK = (0.5, 0.5, 0.5)
 
 
+def feedback_problems(name: str, feedback) -> list[str]:
+    """The config check of a feedback setting: three shares in [0, 1] (P, Vd, Vv)."""
+    if len(feedback) == 3 and all(0 <= v <= 1 for v in feedback):
+        return []
+    return [f"{name} must be three shares in [0, 1] (P, Vd, Vv), got {list(feedback)}"]
+
+
 @dataclass
 class Execution:
     outcome: Outcome
@@ -125,8 +132,8 @@ def main(argv: list[str] | None = None) -> None:
     except CheckpointError as e:
         raise SystemExit(f"python -m mtrnn.execute: error: {e}") from None
     fb = tuple(float(v) for v in a.feedback.split(","))
-    if len(fb) != 3 or not all(0 <= v <= 1 for v in fb):
-        ap.error("--feedback takes three shares in [0, 1], e.g. 0.5,0.5,0.5")
+    if feedback_problems("--feedback", fb):
+        ap.error(feedback_problems("--feedback", fb)[0])
     if a.figure:
         courses_figure(brain, a.actions or brain.actions, fb, a.lead).savefig(a.figure, dpi=100)
         print(f"wrote {a.figure}")

@@ -17,6 +17,7 @@ import torch
 
 from mtrnn.brain import Brain
 from mtrnn.checkpoint import write_json
+from mtrnn.execute import FEEDBACK, LEAD, execute, feedback_problems
 from mtrnn.figures import log_figure
 from mtrnn.model import MTRNNConfig
 from mtrnn.planner import PlannerConfig, goal_distance, goal_of, grid_starts, search
@@ -40,8 +41,8 @@ class PlanApp:
     execute: bool = True
     offset_cm: float = 0.0
     # how plans are acted out (as train.py's eval.feedback / eval.lead; see mtrnn.execute)
-    feedback: list[float] = field(default_factory=lambda: [0.5, 0.5, 0.5])
-    lead: float = 0.5
+    feedback: list[float] = field(default_factory=lambda: list(FEEDBACK))
+    lead: float = LEAD
 
 
 def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
@@ -54,9 +55,7 @@ def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
 
 def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
     problems = cfg.goal.validate() + cfg.planner.validate()
-    if len(cfg.feedback) != 3 or not all(0 <= v <= 1 for v in cfg.feedback):
-        problems.append(f"feedback must be three shares in [0, 1] (P, Vd, Vv), got "
-                        f"{list(cfg.feedback)}")
+    problems += feedback_problems("feedback", cfg.feedback)
     if problems:
         raise ValueError("; ".join(problems))
     t0 = time.perf_counter()
@@ -73,7 +72,6 @@ def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
         log(f"no plan reaches goal {cfg.goal.name!r} within tolerance {cfg.planner.tolerance} "
             f"(closest start: distance {min(res['distance']):.3f}, "
             f"label {res['labels'][int(np.argmin(res['distance']))]})")
-    from mtrnn.execute import execute
     from robots.env import Hoap3Env
     env = Hoap3Env()
     for p in plans:

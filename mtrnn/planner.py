@@ -102,29 +102,23 @@ def min_distance_loss(brain: Brain, goal: dict[str, torch.Tensor], weights: dict
         dec = {k: y_o[..., a:a + n] @ ref.to(y_o) for k, a, n, ref in refs}
         d = sum(weights.get(k, 0.0) * ((dec[k] - goal[k].to(y_o)) ** 2).mean(-1)
                 for k, *_ in refs)                       # (T, B)
-        best, t_star = d[min_step:].min(0)
-        grad = torch.zeros_like(y_o)
+        dd = d[min_step:]
+        best, t_star = dd.min(0)
         if softmin > 0:
-            dd = d[min_step:]
             p = torch.softmax(-dd / softmin, 0)                 # (T', B)
             soft = (p * dd).sum(0)
             dl = p * (1 - (dd - soft) / softmin)                # dL/dd(t)
-            for k, a, n, ref in refs:
-                w = weights.get(k, 0.0)
-                if w:
-                    ref = ref.to(y_o)
-                    diff = dec[k][min_step:] - goal[k].to(y_o)  # (T', B, dim)
-                    grad[min_step:, :, a:a + n] = ((2 * w / ref.shape[1]) * dl[..., None]
-                                                   * diff) @ ref.T
-            return best, grad
-        t_star = t_star + min_step
-        b = torch.arange(B)
+        else:                                                   # d(t*) alone
+            dl = torch.zeros_like(dd)
+            dl[t_star, torch.arange(B)] = 1.0
+        grad = torch.zeros_like(y_o)
         for k, a, n, ref in refs:
             w = weights.get(k, 0.0)
             if w:
                 ref = ref.to(y_o)
-                diff = dec[k][t_star, b] - goal[k].to(y_o)     # (B, dim)
-                grad[t_star, b, a:a + n] = (2 * w / ref.shape[1]) * diff @ ref.T
+                diff = dec[k][min_step:] - goal[k].to(y_o)      # (T', B, dim)
+                grad[min_step:, :, a:a + n] = ((2 * w / ref.shape[1]) * dl[..., None]
+                                               * diff) @ ref.T
         return best, grad
 
     return loss_fn
