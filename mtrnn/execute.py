@@ -76,6 +76,40 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
     return Execution(judge(block), np.asarray(P), np.asarray(P_hat), block, np.asarray(Vv))
 
 
+def follow(env: Hoap3Env, P: np.ndarray, offset_cm: float = 0.0, seed: int | None = None,
+           lead: float = LEAD) -> Execution:
+    """Act out a given course of scaled postures P (T, 8) with `execute`'s arm-target rule
+    (P(t+1) + lead (P(t+1) - measured P(t))): replaying a taught sequence this way bounds what
+    acting from the network's predictions can reach."""
+    obs = env.reset(offset_cm=offset_cm, mode="self", seed=seed)
+    Ps, block, Vv = [obs.P], [obs.block], [obs.Vv]
+    for p in P[1:]:
+        obs = env.step_scaled(p + lead * (p - obs.P))
+        Ps.append(obs.P)
+        block.append(obs.block)
+        Vv.append(obs.Vv)
+    block = np.asarray(block)
+    return Execution(judge(block), np.asarray(Ps), np.asarray(P), block, np.asarray(Vv))
+
+
+def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, seed: int = 0,
+                 lead: float = LEAD) -> dict[str, dict]:
+    """Replay every taught self sequence's measured posture as arm targets (`follow`), raw and
+    after the P map's round trip (Eq 1 then Eq 2), `trials` times with seeded noise: how much
+    of the execution gap the map's code alone accounts for. {sequence: {"raw": [labels],
+    "tpm": [labels], "action": a}}."""
+    env = Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed))
+    out = {}
+    for d in demos:
+        code = brain.maps["P"].encode(torch.as_tensor(d.P, dtype=torch.float64))
+        courses = {"raw": d.P, "tpm": brain.maps["P"].decode(code).numpy()}
+        out[d.file] = {"action": d.action}
+        for name, P in courses.items():
+            out[d.file][name] = [follow(env, P, d.offset_cm, seed * 100_003 + 1000 * k + 500,
+                                        lead).outcome.label for k in range(trials)]
+    return out
+
+
 def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
                   noise: float = 0.01, seed: int = 0,
                   feedback: tuple[float, float, float] = FEEDBACK,
@@ -121,6 +155,9 @@ def main(argv: list[str] | None = None) -> None:
                     help="instead of the table: draw the block's course for each action at "
                          "offsets -2 and 0 cm (noise-free), taught vs executed with --feedback "
                          "and with the all-real input")
+    ap.add_argument("--replay", action="store_true",
+                    help="instead of the table: replay each taught self sequence's posture as "
+                         "arm targets, raw and through the P map (the bound on acting)")
     ap.add_argument("--feedback", default=",".join(f"{v:g}" for v in FEEDBACK),
                     help="share of the real P,Vd,Vv in the input (default %(default)s; 1,1,1: "
                          "only the real sensors, the paper's; 0,0,0: imagery played on the arms)")
@@ -137,6 +174,21 @@ def main(argv: list[str] | None = None) -> None:
     if a.figure:
         courses_figure(brain, a.actions or brain.actions, fb, a.lead).savefig(a.figure, dpi=100)
         print(f"wrote {a.figure}")
+        return
+    if a.replay:
+        from robots.demos import load_demos
+        demos = load_demos(Path(__file__).resolve().parent.parent / "data" / "demos",
+                           modes=("self",))
+        rows = replay_table(brain, demos, a.trials, a.noise, a.seed, a.lead)
+        print(f"{'sequence':28s} {'raw':>7s} {'P map':>7s}")
+        for f, r in rows.items():
+            ok = {k: sum(lab == r["action"] for lab in r[k]) for k in ("raw", "tpm")}
+            print(f"{f:28s} {ok['raw']:>3d} / {len(r['raw'])} {ok['tpm']:>3d} / {len(r['tpm'])}"
+                  f"  {' '.join(r['tpm'])}")
+        tot = {k: sum(sum(lab == r["action"] for lab in r[k]) for r in rows.values())
+               for k in ("raw", "tpm")}
+        n = sum(len(r["raw"]) for r in rows.values())
+        print(f"{'all':28s} {tot['raw']:>3d} / {n} {tot['tpm']:>3d} / {n}")
         return
     table = success_table(brain, a.actions or brain.actions, tuple(a.offsets), a.trials,
                           a.noise, a.seed, fb, a.lead)

@@ -54,6 +54,9 @@ class MTRNNConfig:
     # Initial self-excitation of the IS units (bias -w/2 centres them): a latch-like start so
     # the intention survives the ~60 steps to where the actions branch. 0 disables.
     is_self_weight: float = 8.0
+    # context groups the mode units project to (the paper places them among the slow units
+    # but does not say where they connect)
+    mode_to: list[str] = field(default_factory=lambda: ["fast", "slow"])
     seed: int = 0
 
     def validate(self) -> list[str]:
@@ -67,6 +70,9 @@ class MTRNNConfig:
         for c in self.connections:
             if len(c) != 2 or any(g not in GROUPS for g in c):
                 problems.append(f"connection {c} must be [target, source] with groups {GROUPS}")
+        if any(g not in ("fast", "slow") for g in self.mode_to):
+            problems.append(f"mode_to must list context groups among fast, slow, got "
+                            f"{list(self.mode_to)}")
         if any(n <= 0 for n in self.io_groups):
             problems.append("io_groups must be positive sizes")
         return problems
@@ -98,6 +104,10 @@ class MTRNN(torch.nn.Module):
 
         m_in = ctx_mask("io")[:, None].expand(C, N)
         m_cc = torch.stack([ctx_mask(name[g]) for g in ctx_group], 1)
+        mode_cols = torch.arange(nf + cfg.n_is, nf + cfg.n_is + cfg.n_mode)
+        for g, rows in (("fast", slice(0, nf)), ("slow", slice(nf, C))):
+            if g not in cfg.mode_to:
+                m_cc[rows, mode_cols[None, :]] = 0.0
         m_out = torch.tensor([float(("io", name[g]) in conn) for g in ctx_group])
         self.register_buffer("m_in", m_in.double().contiguous())
         self.register_buffer("m_cc", m_cc.double().contiguous())
@@ -239,20 +249,24 @@ class MTRNN(torch.nn.Module):
         if r == 1:
             return self._bptt_open(qT, mT, actions, u_c, y_c, lam_c, kap_c, Wk_cc, WkT_cc,
                                    WkT_in, bk_c, use_oo, W_out, W_oo)
+        rq = r * qT                                              # the real share of x(t)
+        # out= and in-place forms below only save copies: the arithmetic (and so a seeded
+        # training run) is bit for bit that of the plain expressions.
         for t in range(T - 1):
-            a = torch.addcmul(bk_c, lam_c, u_c[t])
+            a = torch.addcmul(bk_c, lam_c, u_c[t], out=u_c[t + 1])
             a.addmm_(y_c[t], WkT_cc).addmm_(x[t], WkT_in)
-            u_c[t + 1] = a
             torch.sigmoid(a, out=y_c[t + 1])
-            ao = torch.addmm(self.b_o, y_c[t], WT_out)
+            if lam_o == 0:
+                ao = torch.addmm(self.b_o, y_c[t], WT_out, out=u_o[t + 1])
+            else:
+                ao = torch.addmm(self.b_o, y_c[t], WT_out)
             if use_oo:
                 ao.addmm_(x[t], W_oo.T)
-            if lam_o == 0:
-                u_o[t + 1] = ao
-            else:
+            if lam_o != 0:
                 u_o[t + 1] = lam_o * u_o[t] + kap_o * ao
-            y_o[t + 1] = self.softmax_groups(u_o[t + 1])
-            torch.add(r * qT[t + 1], y_o[t + 1], alpha=1 - r, out=x[t + 1])
+            for a_, b_ in self.bounds:
+                y_o[t + 1, :, a_:b_] = torch.softmax(u_o[t + 1, :, a_:b_], -1)
+            torch.add(rq[t + 1], y_o[t + 1], alpha=1 - r, out=x[t + 1])
         eps = 1e-12
         kl = (mT * qT * (torch.log(qT + eps) - torch.log(y_o + eps))).sum()
         err = mT * (y_o - qT)
@@ -263,27 +277,25 @@ class MTRNN(torch.nn.Module):
         g_c[T - 1] = 0.0
         g_o[T - 1] = err[T - 1]
         g_c_next = g_c[T - 1]
+        grp = torch.empty(B, N, dtype=dt)                          # y_o * (group sum of y_o v)
         for t in range(T - 2, -1, -1):
             # Eq 9 for the context units; dE/du_o flows back to y_c(t) through a_o(t).
-            da_o = kap_o * g_o[t + 1]
+            da_o = g_o[t + 1] if kap_o == 1 else kap_o * g_o[t + 1]
             tmp = torch.addmm(da_o @ W_out, g_c_next, Wk_cc).mul_(dy[t])
-            g_c[t] = torch.addcmul(tmp, lam_c, g_c_next)
-            g_c_next = g_c[t]
+            g_c_next = torch.addcmul(tmp, lam_c, g_c_next, out=g_c[t])
             if t == 0:
                 break
             # Eq 9 for the IO units: y - y*, plus what the fed-back prediction caused.
-            go = err[t].clone()
             dx = g_c[t + 1] @ Wk_in                             # = dE/da_c(t) @ W_in
             if use_oo:
                 dx.addmm_(da_o, W_oo)
-            v = (1 - r) * dx
-            yv = y_o[t] * v
-            go += yv - y_o[t] * torch.cat(
-                [yv[:, a_:b_].sum(-1, keepdim=True).expand(-1, b_ - a_)
-                 for a_, b_ in self.bounds], -1)
+            yv = dx.mul_(1 - r).mul_(y_o[t])
+            for a_, b_ in self.bounds:
+                torch.mul(y_o[t, :, a_:b_], yv[:, a_:b_].sum(-1, keepdim=True),
+                          out=grp[:, a_:b_])
+            go = torch.add(err[t], yv.sub_(grp), out=g_o[t])
             if lam_o != 0:
                 go += lam_o * g_o[t + 1]
-            g_o[t] = go
         return self._grads(actions, x, y_c, g_c, g_o, kap_c, kap_o, use_oo, float(kl), mse)
 
     def _bptt_open(self, qT, mT, actions, u_c, y_c, lam_c, kap_c, Wk_cc, WkT_cc, WkT_in, bk_c,

@@ -93,3 +93,16 @@ def test_default_training_reaches_the_papers_mse(tmp_path):
     summary = run(cfg, tmp_path / "run", log=lambda *_: None)
     assert summary["mse"] <= 0.000733
     assert summary["epoch_at_target"] is not None
+
+
+@pytest.mark.parametrize("action", ["RK", "UK", "UL", "RL"])
+def test_taught_postures_played_as_arm_targets_reach_their_outcomes(teaching, action):
+    """The acting rule itself (next posture plus the servo-lag lead as the arm target,
+    `mtrnn.execute.follow`) enacts each taught sequence in MuJoCo, with seeded noise: what
+    acting from the network's predictions could reach at best."""
+    from mtrnn.execute import follow
+    from robots.env import EnvConfig, Hoap3Env
+
+    d = teaching[action]
+    env = Hoap3Env(EnvConfig(obs_noise=0.005, act_noise=0.005, seed=3))
+    assert follow(env, d.P, d.offset_cm, seed=3).outcome.label == action
