@@ -54,9 +54,6 @@ class MTRNNConfig:
     # Initial self-excitation of the IS units (bias -w/2 centres them): a latch-like start so
     # the intention survives the ~60 steps to where the actions branch. 0 disables.
     is_self_weight: float = 8.0
-    # context groups the mode units project to (the paper places them among the slow units
-    # but does not say where they connect)
-    mode_to: list[str] = field(default_factory=lambda: ["fast", "slow"])
     seed: int = 0
 
     def validate(self) -> list[str]:
@@ -70,9 +67,6 @@ class MTRNNConfig:
         for c in self.connections:
             if len(c) != 2 or any(g not in GROUPS for g in c):
                 problems.append(f"connection {c} must be [target, source] with groups {GROUPS}")
-        if any(g not in ("fast", "slow") for g in self.mode_to):
-            problems.append(f"mode_to must list context groups among fast, slow, got "
-                            f"{list(self.mode_to)}")
         if any(n <= 0 for n in self.io_groups):
             problems.append("io_groups must be positive sizes")
         return problems
@@ -104,10 +98,6 @@ class MTRNN(torch.nn.Module):
 
         m_in = ctx_mask("io")[:, None].expand(C, N)
         m_cc = torch.stack([ctx_mask(name[g]) for g in ctx_group], 1)
-        mode_cols = torch.arange(nf + cfg.n_is, nf + cfg.n_is + cfg.n_mode)
-        for g, rows in (("fast", slice(0, nf)), ("slow", slice(nf, C))):
-            if g not in cfg.mode_to:
-                m_cc[rows, mode_cols[None, :]] = 0.0
         m_out = torch.tensor([float(("io", name[g]) in conn) for g in ctx_group])
         self.register_buffer("m_in", m_in.double().contiguous())
         self.register_buffer("m_cc", m_cc.double().contiguous())
