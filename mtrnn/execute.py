@@ -9,7 +9,6 @@ judged from the block's pose by the world's own check (`robots.outcome.judge`).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import torch
@@ -17,6 +16,7 @@ import torch
 from mtrnn.brain import Brain
 from robots.env import EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
+from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
 
 LEAD = 0.5   # measured: 25/45 and 24/45 successes over two noise seeds, against 21 and 18 at 0
 #: Share of the real sensors' codes in the input while acting, the rest the network's own
@@ -62,18 +62,14 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
     r = torch.cat([torch.full((n,), float(f), dtype=dt) for n, f in zip(brain.sizes, feedback,
                                                                         strict=True)])
     y = brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None])
-    P, P_hat, block, Vv = [obs.P], [obs.P], [obs.block], [obs.Vv]
-    for _ in range(steps - 1):
+
+    def predict(obs):
+        nonlocal state, y
         x = r * brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None]) + (1 - r) * y
         state, y = brain.model.step(state, x)
-        p_hat = brain.decode(y)["P"][0]
-        obs = env.step_scaled(p_hat + lead * (p_hat - obs.P))
-        P.append(obs.P)
-        P_hat.append(p_hat)
-        block.append(obs.block)
-        Vv.append(obs.Vv)
-    block = np.asarray(block)
-    return Execution(judge(block), np.asarray(P), np.asarray(P_hat), block, np.asarray(Vv))
+        return brain.decode(y)["P"][0]
+
+    return _act(env, obs, predict, steps, lead)
 
 
 def follow(env: Hoap3Env, P: np.ndarray, offset_cm: float = 0.0, seed: int | None = None,
@@ -82,14 +78,23 @@ def follow(env: Hoap3Env, P: np.ndarray, offset_cm: float = 0.0, seed: int | Non
     (P(t+1) + lead (P(t+1) - measured P(t))): replaying a taught sequence this way bounds what
     acting from the network's predictions can reach."""
     obs = env.reset(offset_cm=offset_cm, mode="self", seed=seed)
-    Ps, block, Vv = [obs.P], [obs.block], [obs.Vv]
-    for p in P[1:]:
-        obs = env.step_scaled(p + lead * (p - obs.P))
-        Ps.append(obs.P)
+    course = iter(P[1:])
+    return _act(env, obs, lambda _: next(course), len(P), lead)
+
+
+def _act(env: Hoap3Env, obs, predict, steps: int, lead: float) -> Execution:
+    """Steps 1 .. steps-1 from observation `obs`: `predict(obs)` gives the next posture P_hat,
+    the arm target is P_hat + lead (P_hat - measured P); the whole course is recorded and judged."""
+    P, P_hat, block, Vv = [obs.P], [obs.P], [obs.block], [obs.Vv]
+    for _ in range(steps - 1):
+        p_hat = predict(obs)
+        obs = env.step_scaled(p_hat + lead * (p_hat - obs.P))
+        P.append(obs.P)
+        P_hat.append(p_hat)
         block.append(obs.block)
         Vv.append(obs.Vv)
     block = np.asarray(block)
-    return Execution(judge(block), np.asarray(Ps), np.asarray(P), block, np.asarray(Vv))
+    return Execution(judge(block), np.asarray(P), np.asarray(P_hat), block, np.asarray(Vv))
 
 
 def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, seed: int = 0,
@@ -177,17 +182,16 @@ def main(argv: list[str] | None = None) -> None:
         return
     if a.replay:
         from robots.demos import load_demos
-        demos = load_demos(Path(__file__).resolve().parent.parent / "data" / "demos",
-                           modes=("self",))
-        rows = replay_table(brain, demos, a.trials, a.noise, a.seed, a.lead)
+        rows = replay_table(brain, load_demos(DEMOS, modes=("self",)), a.trials, a.noise,
+                            a.seed, a.lead)
         print(f"{'sequence':28s} {'raw':>7s} {'P map':>7s}")
+        tot = {"raw": 0, "tpm": 0}
         for f, r in rows.items():
-            ok = {k: sum(lab == r["action"] for lab in r[k]) for k in ("raw", "tpm")}
-            print(f"{f:28s} {ok['raw']:>3d} / {len(r['raw'])} {ok['tpm']:>3d} / {len(r['tpm'])}"
+            ok = {k: sum(lab == r["action"] for lab in r[k]) for k in tot}
+            tot = {k: tot[k] + ok[k] for k in tot}
+            print(f"{f:28s} {ok['raw']:>3d} / {a.trials} {ok['tpm']:>3d} / {a.trials}"
                   f"  {' '.join(r['tpm'])}")
-        tot = {k: sum(sum(lab == r["action"] for lab in r[k]) for r in rows.values())
-               for k in ("raw", "tpm")}
-        n = sum(len(r["raw"]) for r in rows.values())
+        n = a.trials * len(rows)
         print(f"{'all':28s} {tot['raw']:>3d} / {n} {tot['tpm']:>3d} / {n}")
         return
     table = success_table(brain, a.actions or brain.actions, tuple(a.offsets), a.trials,
@@ -202,8 +206,7 @@ def courses_figure(brain: Brain, actions: list[str], feedback: tuple[float, floa
     from mtrnn.figures import execution_courses
     from robots.demos import load_demos
 
-    root = Path(__file__).resolve().parent.parent / "data" / "demos"
-    taught = {(d.action, d.offset_cm): d.block for d in load_demos(root, modes=("self",))}
+    taught = {(d.action, d.offset_cm): d.block for d in load_demos(DEMOS, modes=("self",))}
     env = Hoap3Env()
     panels = []
     for act in actions:
