@@ -62,6 +62,9 @@ class TrainApp:
     resume_dir: str | None = None   # default for resume=true: outputs/latest
     init_from: str | None = None    # continue training a finished run (e.g. outputs/latest)
     dtype: str = "float32"
+    # torch threads for the whole run: float sums (and so the trained model) depend on the
+    # thread count, so it is fixed rather than taken from the machine (see README)
+    threads: int = 2
     data: DataConfig = field(default_factory=DataConfig)
     tpm: TPMConfig = field(default_factory=TPMConfig)
     model: MTRNNConfig = field(default_factory=MTRNNConfig)
@@ -89,6 +92,8 @@ def validate(cfg: TrainApp) -> list[str]:
     if cfg.resume and cfg.init_from:
         problems.append("resume and init_from exclude each other")
     problems += feedback_problems("eval.feedback", cfg.eval.feedback)
+    if cfg.threads < 1:
+        problems.append(f"threads must be >= 1, got {cfg.threads}")
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
     return problems
@@ -110,6 +115,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
     if problems:
         raise ValueError("; ".join(problems))
     run_dir = Path(run_dir)
+    torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
     dtype = getattr(torch, cfg.dtype)
     demos = [d for d in load_demos(cfg.data.root, actions=tuple(cfg.data.actions),

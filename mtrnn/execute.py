@@ -8,6 +8,9 @@ judged from the block's pose by the world's own check (`robots.outcome.judge`).
 
 from __future__ import annotations
 
+import multiprocessing as mp
+import os
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,7 +57,26 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
     (training mixes 70 % real input likewise, `loop.open_ratio`). The arm target is
     P_hat(t+1) + lead (P_hat(t+1) - P(t)): the position servos lag about a control step behind
     their target, and the network predicts the *measured* posture, so a lead term makes the
-    measured posture land on the prediction (lead 0 is the paper's literal rule)."""
+    measured posture land on the prediction (lead 0 is the paper's literal rule).
+
+    It runs on one torch thread: more threads may split a sum differently, and a run's outcome
+    can turn on such last-bit differences (measured: the same model's table changed between 1
+    and 2 threads), so a seeded run gives the same outcome on any machine."""
+    with one_thread():
+        return _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead)
+
+
+@contextmanager
+def one_thread():
+    n = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(n)
+
+
+def _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead) -> Execution:
     obs = env.reset(offset_cm=offset_cm, mode="self", seed=seed)
     dt = brain.dtype
     state = brain.model.init_state(torch.as_tensor(is_value, dtype=dt).reshape(1, -1),
@@ -118,21 +140,51 @@ def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, see
 def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
                   noise: float = 0.01, seed: int = 0,
                   feedback: tuple[float, float, float] = FEEDBACK,
-                  lead: float = LEAD) -> dict[str, dict]:
+                  lead: float = LEAD, workers: int | None = None) -> dict[str, dict]:
     """Execute each learned action at each offset, `trials` times with seeded sensor and
-    actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}."""
-    env = Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed))
+    actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}.
+
+    Every run resets the world with its own seed, so the runs are independent and are shared
+    out over `workers` forked processes (default: one per available core; 1 runs them here),
+    and `execute` runs on one torch thread: the table is the same whatever the number of
+    workers or cores."""
+    jobs = [(a, off, k) for a in actions for off in offsets for k in range(trials)]
+    args = (brain, noise, seed, feedback, lead)
+    n = min(len(jobs), workers or len(os.sched_getaffinity(0)))
+    if n > 1 and "fork" in mp.get_all_start_methods():
+        with mp.get_context("fork").Pool(n, _worker_init, args) as pool:
+            labels = pool.map(_worker_run, jobs)
+    else:
+        try:
+            _worker_init(*args)
+            labels = [_worker_run(j) for j in jobs]
+        finally:
+            _WORKER.clear()
     table = {}
     for a in actions:
-        labels = []
-        for off in offsets:
-            for k in range(trials):
-                ex = execute(brain, brain.is_of(a), env, off, steps=brain.lengths[a],
-                             seed=seed * 100_003 + 1000 * k + int(10 * off) + 500,
-                             feedback=feedback, lead=lead)
-                labels.append(ex.outcome.label)
-        table[a] = {"ok": sum(lab == a for lab in labels), "runs": len(labels), "labels": labels}
+        got = [lab for (b, _, _), lab in zip(jobs, labels, strict=True) if b == a]
+        table[a] = {"ok": sum(lab == a for lab in got), "runs": len(got), "labels": got}
     return table
+
+
+_WORKER: dict = {}
+
+
+def _worker_init(brain, noise, seed, feedback, lead) -> None:
+    if mp.parent_process() is not None:
+        torch.set_num_threads(1)         # one core per worker, no thread pool across the fork
+    _WORKER.update(brain=brain, seed=seed, feedback=feedback, lead=lead,
+                   env=Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed)))
+
+
+def _worker_run(job) -> str:
+    a, off, k = job
+    w = _WORKER
+    brain = w["brain"]
+    ex = execute(brain, brain.is_of(a), w["env"], off, steps=brain.lengths[a],
+                 seed=w["seed"] * 100_003 + 1000 * k + int(10 * off) + 500,
+                 feedback=w["feedback"], lead=w["lead"])
+    return ex.outcome.label
 
 
 def format_table(table: dict[str, dict]) -> str:

@@ -240,23 +240,34 @@ class MTRNN(torch.nn.Module):
             return self._bptt_open(qT, mT, actions, u_c, y_c, lam_c, kap_c, Wk_cc, WkT_cc,
                                    WkT_in, bk_c, use_oo, W_out, W_oo)
         rq = r * qT                                              # the real share of x(t)
-        # out= and in-place forms below only save copies: the arithmetic (and so a seeded
-        # training run) is bit for bit that of the plain expressions.
+        # Only the first k context units exchange with the IO layer (the fast ones by default),
+        # so the IO matmuls use those columns alone: the skipped terms are exact zeros. Steps are
+        # views unbound once (no indexing op per use), and the out= / in-place forms only save
+        # copies: losses and gradients are bit for bit those of the plain full-width loop
+        # (checked on the shipped batch), so a seeded run's numbers do not change.
+        k = self._io_ctx()
+        WkT_in_k, WT_out_k = WkT_in[:, :k].contiguous(), WT_out[:k].contiguous()
+        W_out_k, Wk_in_k = W_out[:, :k].contiguous(), Wk_in[:k].contiguous()
+        U_c, Y_c, U_o, Y_o, X, RQ = (v.unbind(0) for v in (u_c, y_c, u_o, y_o, x, rq))
+        Y_og = [[y[:, a_:b_] for a_, b_ in self.bounds] for y in Y_o]
+        U_og = [[u[:, a_:b_] for a_, b_ in self.bounds] for u in U_o]
         for t in range(T - 1):
-            a = torch.addcmul(bk_c, lam_c, u_c[t], out=u_c[t + 1])
-            a.addmm_(y_c[t], WkT_cc).addmm_(x[t], WkT_in)
-            torch.sigmoid(a, out=y_c[t + 1])
+            a = torch.addcmul(bk_c, lam_c, U_c[t], out=U_c[t + 1])
+            a.addmm_(Y_c[t], WkT_cc)
+            a[:, :k].addmm_(X[t], WkT_in_k)
+            torch.sigmoid(a, out=Y_c[t + 1])
+            yck = Y_c[t][:, :k]
             if lam_o == 0:
-                ao = torch.addmm(self.b_o, y_c[t], WT_out, out=u_o[t + 1])
+                ao = torch.addmm(self.b_o, yck, WT_out_k, out=U_o[t + 1])
             else:
-                ao = torch.addmm(self.b_o, y_c[t], WT_out)
+                ao = torch.addmm(self.b_o, yck, WT_out_k)
             if use_oo:
-                ao.addmm_(x[t], W_oo.T)
+                ao.addmm_(X[t], W_oo.T)
             if lam_o != 0:
-                u_o[t + 1] = lam_o * u_o[t] + kap_o * ao
-            for a_, b_ in self.bounds:
-                y_o[t + 1, :, a_:b_] = torch.softmax(u_o[t + 1, :, a_:b_], -1)
-            torch.add(rq[t + 1], y_o[t + 1], alpha=1 - r, out=x[t + 1])
+                U_o[t + 1].copy_(lam_o * U_o[t] + kap_o * ao)
+            for yg, ug in zip(Y_og[t + 1], U_og[t + 1], strict=True):
+                yg.copy_(torch.softmax(ug, -1))
+            torch.add(RQ[t + 1], Y_o[t + 1], alpha=1 - r, out=X[t + 1])
         eps = 1e-12
         kl = (mT * qT * (torch.log(qT + eps) - torch.log(y_o + eps))).sum()
         err = mT * (y_o - qT)
@@ -266,27 +277,38 @@ class MTRNN(torch.nn.Module):
         g_o = torch.empty(T, B, N, dtype=dt)
         g_c[T - 1] = 0.0
         g_o[T - 1] = err[T - 1]
-        g_c_next = g_c[T - 1]
+        G_c, G_o, DY, ERR = g_c.unbind(0), g_o.unbind(0), dy.unbind(0), err.unbind(0)
         grp = torch.empty(B, N, dtype=dt)                          # y_o * (group sum of y_o v)
+        grp_g = [grp[:, a_:b_] for a_, b_ in self.bounds]
+        g_c_next = G_c[T - 1]
         for t in range(T - 2, -1, -1):
             # Eq 9 for the context units; dE/du_o flows back to y_c(t) through a_o(t).
-            da_o = g_o[t + 1] if kap_o == 1 else kap_o * g_o[t + 1]
-            tmp = torch.addmm(da_o @ W_out, g_c_next, Wk_cc).mul_(dy[t])
-            g_c_next = torch.addcmul(tmp, lam_c, g_c_next, out=g_c[t])
+            da_o = G_o[t + 1] if kap_o == 1 else kap_o * G_o[t + 1]
+            tmp = g_c_next @ Wk_cc
+            tmp[:, :k] += da_o @ W_out_k
+            tmp.mul_(DY[t])
+            g_c_next = torch.addcmul(tmp, lam_c, g_c_next, out=G_c[t])
             if t == 0:
                 break
             # Eq 9 for the IO units: y - y*, plus what the fed-back prediction caused.
-            dx = g_c[t + 1] @ Wk_in                             # = dE/da_c(t) @ W_in
+            dx = G_c[t + 1][:, :k] @ Wk_in_k                    # = dE/da_c(t) @ W_in
             if use_oo:
                 dx.addmm_(da_o, W_oo)
-            yv = dx.mul_(1 - r).mul_(y_o[t])
-            for a_, b_ in self.bounds:
-                torch.mul(y_o[t, :, a_:b_], yv[:, a_:b_].sum(-1, keepdim=True),
-                          out=grp[:, a_:b_])
-            go = torch.add(err[t], yv.sub_(grp), out=g_o[t])
+            yv = dx.mul_(1 - r).mul_(Y_o[t])
+            for yg, yvg, gg in zip(Y_og[t], (yv[:, a_:b_] for a_, b_ in self.bounds), grp_g,
+                                   strict=True):
+                torch.mul(yg, yvg.sum(-1, keepdim=True), out=gg)
+            go = torch.add(ERR[t], yv.sub_(grp), out=G_o[t])
             if lam_o != 0:
-                go += lam_o * g_o[t + 1]
+                go += lam_o * G_o[t + 1]
         return self._grads(actions, x, y_c, g_c, g_o, kap_c, kap_o, use_oo, float(kl), mse)
+
+    def _io_ctx(self) -> int:
+        """k such that exactly the first k context units connect with the IO layer (both
+        ways), else all of them: the IO matmuls then skip the others' exact-zero terms."""
+        io = self.m_in[:, 0].bool() | self.m_out[0].bool()
+        k = int(io.sum())
+        return k if bool(io[:k].all()) else self.n_ctx
 
     def _bptt_open(self, qT, mT, actions, u_c, y_c, lam_c, kap_c, Wk_cc, WkT_cc, WkT_in, bk_c,
                    use_oo, W_out, W_oo):

@@ -43,6 +43,7 @@ class PlanApp:
     # how plans are acted out (as train.py's eval.feedback / eval.lead; see mtrnn.execute)
     feedback: list[float] = field(default_factory=lambda: list(FEEDBACK))
     lead: float = LEAD
+    threads: int = 2   # torch threads, fixed for reproducible searches (as train.py's threads)
 
 
 def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
@@ -56,10 +57,13 @@ def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
 def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
     problems = cfg.goal.validate() + cfg.planner.validate()
     problems += feedback_problems("feedback", cfg.feedback)
+    if cfg.threads < 1:
+        problems.append(f"threads must be >= 1, got {cfg.threads}")
     if problems:
         raise ValueError("; ".join(problems))
     t0 = time.perf_counter()
     run_dir = Path(run_dir)
+    torch.set_num_threads(cfg.threads)
     brain = load_brain(cfg.checkpoint, expect=cfg.model)
     obs = goal_observation(cfg.goal)
     goal = goal_of(obs, brain)

@@ -24,7 +24,8 @@ def codes(m, B, T, seed=0):
 
 
 @pytest.mark.parametrize("extra,tau_io,ratio", [
-    ([], 1.0, 1.0), ([], 1.0, 0.6), ([["io", "io"], ["io", "slow"], ["slow", "io"]], 2.0, 0.7),
+    ([], 1.0, 1.0), ([], 1.0, 0.6), ([], 2.0, 0.6),
+    ([["io", "io"], ["io", "slow"], ["slow", "io"]], 2.0, 0.7),
     ([["io", "io"], ["slow", "io"]], 2.0, 1.0)])
 def test_bptt_matches_autograd(extra, tau_io, ratio):
     m = small(tau_io=tau_io)
