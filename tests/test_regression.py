@@ -50,7 +50,7 @@ def test_trained_actions_are_enacted_in_the_simulator(brain):
     """Acting in MuJoCo from each learned IS (offsets -2..+2 cm, seeded sensor and actuator
     noise): the shipped execution (half real, half predicted input) reaches the action's outcome
     in at least 11 of 15 runs and more often than feeding back only the real sensors (the
-    paper's literal mode). The regression model on noise seeds 0, 1, 2: 13, 14, 14 against 10,
+    paper's literal mode). The regression model on noise seeds 0, 1, 2: 12, 14, 14 against 10,
     9, 8; the margin allows for another CPU's rounding changing a run or two."""
     from mtrnn.execute import success_table
 
@@ -62,6 +62,16 @@ def test_trained_actions_are_enacted_in_the_simulator(brain):
     real, _ = ok(feedback=(1.0, 1.0, 1.0))
     assert mixed >= 11, table
     assert mixed > real, (mixed, real)
+
+
+def test_the_execution_table_does_not_depend_on_the_number_of_workers(brain):
+    """Each run is seeded and acts on one torch thread, so running the table here or over
+    forked workers gives the same outcomes (and so the same numbers on any core count)."""
+    from mtrnn.execute import success_table
+
+    kw = dict(offsets=(-2, 0, 2), trials=1, noise=0.005)
+    here = success_table(brain, ["RK", "UL"], workers=1, **kw)
+    assert success_table(brain, ["RK", "UL"], workers=2, **kw) == here
 
 
 def test_the_novel_action_is_not_regenerated(brain, teaching):
