@@ -18,3 +18,27 @@ def check_choice(argv: list[str], group: str, prog: str) -> None:
                     print(f"{prog}: error: unknown {group} {name!r}; {group}s: "
                           f"{', '.join(known)}", file=sys.stderr)
                     sys.exit(2)
+
+
+def check_overrides(argv: list[str], config_name: str, prog: str) -> None:
+    """Compose the config with the command line's overrides before Hydra runs, so that a wrong
+    key, a wrong value or an unknown group option stops with one line (Hydra's own message
+    spans several). Flags (`-m`, `--cfg`, ...) and `hydra.` overrides are left to Hydra."""
+    if any(a.startswith("-") for a in argv):
+        return
+    from hydra import compose, initialize_config_dir
+
+    overrides = [a for a in argv if not a.lstrip("+~").startswith(("hydra.", "hydra/"))]
+    try:
+        with initialize_config_dir(config_dir=str(CONF), version_base=None):
+            compose(config_name, overrides=overrides)
+    except Exception as e:  # Hydra and OmegaConf raise several kinds; all are config errors
+        skip = ("full_key", "object_type", "reference_type", "Config search path", "provider=")
+        parts, err = [], e
+        while err is not None:
+            lines = [ln.strip() for ln in str(err).splitlines()]
+            parts.append(" ".join(ln for ln in lines if ln and not ln.startswith(skip)))
+            err = err.__cause__
+        print(f"{prog}: error: {': '.join(dict.fromkeys(p for p in parts if p))}",
+              file=sys.stderr)
+        sys.exit(2)

@@ -18,6 +18,7 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
+from conf_choice import check_overrides
 from mtrnn.app import TrainApp, run
 
 ConfigStore.instance().store(name="train_schema", node=TrainApp)
@@ -35,4 +36,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    check_overrides(sys.argv[1:], "train", "train.py")
     main()

@@ -62,6 +62,9 @@ class MTRNNConfig:
             if getattr(self, name) < 1:
                 problems.append(f"{name} must be >= 1 (Euler step of Eq 3), got "
                                 f"{getattr(self, name)}")
+        for name in ("n_fast", "n_slow"):
+            if getattr(self, name) < 1:
+                problems.append(f"{name} must be >= 1, got {getattr(self, name)}")
         if self.n_is + self.n_mode > self.n_slow:
             problems.append("n_is + n_mode must fit in n_slow")
         for c in self.connections:

@@ -110,11 +110,14 @@ def test_bad_values_fail_before_training(tmp_path):
 
 
 @pytest.mark.parametrize("arg,needle", [("lopp.epochs=3", "lopp"),
-                                        ("loop.epochs=many", "loop.epochs")])
+                                        ("loop.epochs=many", "loop.epochs"),
+                                        ("optim=adamw", "adam sgd"),
+                                        ("model.n_fast=0", "n_fast must be >= 1")])
 def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
     r = subprocess.run([sys.executable, str(ROOT / "train.py"), arg,
                         f"hydra.run.dir={tmp_path}/run"], capture_output=True, text=True,
                        cwd=ROOT, timeout=120)
-    assert r.returncode != 0
+    assert r.returncode == 2
     assert needle in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not (tmp_path / "run" / "checkpoint.json").exists()
