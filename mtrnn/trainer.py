@@ -48,7 +48,6 @@ class LoopConfig:
     stop_at_target: bool = False   # end training at the first epoch with MSE <= target_mse
     checkpoint_every: int = 250
     log_every: int = 25
-    threads: int = 0               # torch threads; 0 leaves torch's default
 
 
 class TrainingDiverged(RuntimeError):
@@ -159,8 +158,6 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
                ) -> dict:
     """Run epochs start_epoch .. loop.epochs-1. Returns the history dict (loss, mse per epoch,
     first epoch at target MSE, wall time)."""
-    if loop.threads:
-        torch.set_num_threads(loop.threads)
     model = brain.model
     named = optim_params(model)
     names = [n for n, _ in named]
