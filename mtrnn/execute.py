@@ -150,7 +150,8 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
     workers or cores."""
     jobs = [(a, off, k) for a in actions for off in offsets for k in range(trials)]
     args = (brain, noise, seed, feedback, lead)
-    n = min(len(jobs), workers or len(os.sched_getaffinity(0)))
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    n = min(len(jobs), workers or cores or 1)
     if n > 1 and "fork" in mp.get_all_start_methods():
         with mp.get_context("fork").Pool(n, _worker_init, args) as pool:
             labels = pool.map(_worker_run, jobs)
