@@ -119,6 +119,12 @@ def _act(env: Hoap3Env, obs, predict, steps: int, lead: float) -> Execution:
     return Execution(judge(block), np.asarray(P), np.asarray(P_hat), block, np.asarray(Vv))
 
 
+def trial_seed(seed: int, k: int, offset_cm: float = 0.0) -> int:
+    """The noise seed of trial k at an offset, from a table's seed (replays leave the offset
+    out: one seed per trial across the taught offsets)."""
+    return seed * 100_003 + 1000 * k + int(10 * offset_cm) + 500
+
+
 def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, seed: int = 0,
                  lead: float = LEAD) -> dict[str, dict]:
     """Replay every taught self sequence's measured posture as arm targets (`follow`), raw and
@@ -132,7 +138,7 @@ def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, see
         courses = {"raw": d.P, "tpm": brain.maps["P"].decode(code).numpy()}
         out[d.file] = {"action": d.action}
         for name, P in courses.items():
-            out[d.file][name] = [follow(env, P, d.offset_cm, seed * 100_003 + 1000 * k + 500,
+            out[d.file][name] = [follow(env, P, d.offset_cm, trial_seed(seed, k),
                                         lead).outcome.label for k in range(trials)]
     return out
 
@@ -183,7 +189,7 @@ def _worker_run(job) -> str:
     w = _WORKER
     brain = w["brain"]
     ex = execute(brain, brain.is_of(a), w["env"], off, steps=brain.lengths[a],
-                 seed=w["seed"] * 100_003 + 1000 * k + int(10 * off) + 500,
+                 seed=trial_seed(w["seed"], k, off),
                  feedback=w["feedback"], lead=w["lead"])
     return ex.outcome.label
 

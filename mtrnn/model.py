@@ -307,8 +307,8 @@ class MTRNN(torch.nn.Module):
         return self._grads(actions, x, y_c, g_c, g_o, kap_c, kap_o, use_oo, float(kl), mse)
 
     def _io_ctx(self) -> int:
-        """k such that exactly the first k context units connect with the IO layer (both
-        ways), else all of them: the IO matmuls then skip the others' exact-zero terms."""
+        """k such that exactly the first k context units connect with the IO layer (in either
+        direction), else all of them: the IO matmuls then skip the others' exact-zero terms."""
         io = self.m_in[:, 0].bool() | self.m_out[0].bool()
         k = int(io.sum())
         return k if bool(io[:k].all()) else self.n_ctx
