@@ -50,7 +50,10 @@ class MTRNNConfig:
     connections: list[list[str]] = field(default_factory=lambda: [list(c) for c in
                                                                    DEFAULT_CONNECTIONS])
     init_scale: float = 0.1
-    is_init: float = 2.0          # IS rows start uniform in [-is_init, is_init] (seeded)
+    # IS rows start uniform in [-is_init, is_init] (seeded; "random"), or at the corners
+    # +-is_init of the IS square picked from the teaching data ("corners", mtrnn.layout)
+    is_layout: str = "random"
+    is_init: float = 2.0
     # Initial self-excitation of the IS units (bias -w/2 centres them): a latch-like start so
     # the intention survives the ~60 steps to where the actions branch. 0 disables.
     is_self_weight: float = 8.0
@@ -70,6 +73,8 @@ class MTRNNConfig:
         for c in self.connections:
             if len(c) != 2 or any(g not in GROUPS for g in c):
                 problems.append(f"connection {c} must be [target, source] with groups {GROUPS}")
+        if self.is_layout not in ("random", "corners"):
+            problems.append(f"is_layout must be random or corners, got {self.is_layout!r}")
         if any(n <= 0 for n in self.io_groups):
             problems.append("io_groups must be positive sizes")
         return problems

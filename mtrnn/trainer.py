@@ -23,6 +23,7 @@ from tqdm import tqdm
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
 from mtrnn.data import MODALITIES, Batch, make_batch
+from mtrnn.layout import action_distances, corner_layout
 from mtrnn.model import MTRNN, MTRNNConfig
 from robots.demos import Demo
 from tpm.som import SOM
@@ -71,6 +72,10 @@ def build(demos: list[Demo], tpm_cfg: TPMConfig, model_cfg: MTRNNConfig, dtype=t
     maps = fit_tpms(demos, tpm_cfg)
     model = MTRNN(model_cfg, len(actions)).to(dtype)
     batch = make_batch(demos, maps, actions)
+    if model_cfg.is_layout == "corners":
+        with torch.no_grad():
+            model.IS.copy_(corner_layout(action_distances(batch, len(actions)), model_cfg.n_is,
+                                         model_cfg.is_init))
     lengths = {a: int(round(np.mean([d.steps for d in demos if d.action == a]))) for a in actions}
     own = [d for d in demos if d.mode == "self"]
     x0 = torch.as_tensor(np.mean([batch.q[i, 0].numpy() for i, d in enumerate(demos)
