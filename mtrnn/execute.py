@@ -1,7 +1,7 @@
 """Acting in the simulator with a trained MTRNN (Arie et al. 2011 Sec 2.2.1, sensory-guided mode).
 
 Each control step the robot's real P, Vd, Vv are encoded by the TPMs and fed to the network in
-self mode (by default mixed half and half with its own last prediction, see `FEEDBACK`); the
+self mode (by default mixed with a larger share of its own last prediction, see `FEEDBACK`); the
 decoded prediction P_hat(t+1) (Eq 2) becomes the arm's next position target. The outcome is
 judged from the block's pose by the world's own check (`robots.outcome.judge`).
 """
@@ -22,11 +22,12 @@ from robots.outcome import Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
 
 LEAD = 0.5   # measured: 25/45 and 24/45 successes over two noise seeds, against 21 and 18 at 0
-#: Share of the real sensors' codes in the input while acting, the rest the network's own
-#: prediction. Measured on the same model and noise seeds 0 / 1 (successes of 45): 1 (the
-#: paper's literal sensory-guided mode) 26 / 28, 0.7 (the training mix) 33 / 34, 0.5 36 / 36,
-#: 0.4 - / 32, 0.3 31 / -, 0 (imagery played on the arms) 34 / -.
-FEEDBACK = (0.5, 0.5, 0.5)
+#: Share of the real sensors' codes (P, Vd, Vv) in the input while acting, the rest the
+#: network's own prediction. Measured on the four models of model seeds 0-3 (successes of 45,
+#: trained actions): (0.5, 0.5, 0.5) 34 / 35 / 30 / 37, (0.3, 0.2, 0.2) 42 / 35 / 36 / 38,
+#: (0.5, 0.2, 0.2) 41 / 38 / 35 / 36, (0, 0, 0) (imagery played on the arms) 40 / 36 / 38 / 39,
+#: (0.5, 0.8, 0.8) 29 / 27 / 23 / 33; real vision shortens R's carry.
+FEEDBACK = (0.3, 0.2, 0.2)
 
 
 def feedback_problems(name: str, feedback) -> list[str]:
@@ -52,9 +53,9 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
             lead: float = LEAD) -> Execution:
     """Act from one IS. `feedback` is, per modality (P, Vd, Vv), the share of the real sensor's
     code in the network's input, the rest being its own prediction: (1, 1, 1) is the paper's
-    sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms, the default half and
-    half keeps the real world in the loop while damping the drift a purely real input causes
-    (training mixes 70 % real input likewise, `loop.open_ratio`). The arm target is
+    sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms, the default
+    (0.3, 0.2, 0.2) keeps the real world in the loop while damping the drift a purely real
+    input causes (training mixes 70 % real input, `loop.open_ratio`). The arm target is
     P_hat(t+1) + lead (P_hat(t+1) - P(t)): the position servos lag about a control step behind
     their target, and the network predicts the *measured* posture, so a lead term makes the
     measured posture land on the prediction (lead 0 is the paper's literal rule).

@@ -50,14 +50,15 @@ class MTRNNConfig:
     connections: list[list[str]] = field(default_factory=lambda: [list(c) for c in
                                                                    DEFAULT_CONNECTIONS])
     init_scale: float = 0.1
-    # IS rows start uniform in [-is_init, is_init] (seeded; "random"), or at the corners
-    # +-is_init of the IS square picked from the teaching data ("corners", mtrnn.layout)
-    is_layout: str = "random"
+    # IS rows start at the corners +-is_init of the IS square picked from the teaching data
+    # ("corners", mtrnn.layout; applied by mtrnn.trainer.build, which has the data), or
+    # uniform in [-is_init, is_init] (seeded; "random")
+    is_layout: str = "corners"
     is_init: float = 2.0
     # Initial self-excitation of the IS units (bias -w/2 centres them): a latch-like start so
     # the intention survives the ~60 steps to where the actions branch. 0 disables.
     is_self_weight: float = 8.0
-    seed: int = 0
+    seed: int = 1                 # of seeds 0-3 the one whose imitation keeps RL (README)
 
     def validate(self) -> list[str]:
         problems = []

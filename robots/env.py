@@ -53,7 +53,7 @@ MODES = ("self", "other")
 #: swing an arm across the midline, so each hand reaches only ~1-2 cm past it: from here both
 #: hands can grasp the block at +3 cm and the left hand can still knock it over after a right
 #: move from -3 cm (found by sweeping the teacher; 1.6 or 1.8 cm fails one of them).
-BLOCK_HOME = np.array([0.12, 0.017, 0.42])
+BLOCK_HOME = np.array([0.11, 0.017, 0.42])
 #: Where the demonstrator's glove rests (demonstrator frame: x toward its torso, z up from bench).
 GLOVE_PARK = np.array([0.27, 0.17, 0.12])
 

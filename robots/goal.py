@@ -23,9 +23,9 @@ from robots.outcome import Outcome
 class GoalConfig:
     name: str = "left"
     description: str = ""
-    block_x: float = 0.13         # world x of the block (away from the robot)
+    block_x: float = 0.12         # world x of the block (away from the robot)
     block_y: float = 0.054        # world y (left is +y; the block starts at 0.017)
-    yaw_deg: float = 13.0         # turn about the vertical (the taught L leaves it at ~13 deg)
+    yaw_deg: float = 14.0         # turn about the vertical (the taught L leaves it at ~14 deg)
     block_lift: float = 0.0       # height above resting on the bench (m)
     lying: bool = False           # on its side, tipped over towards -y
     hold: bool = False            # keep the block at the goal pose while settling

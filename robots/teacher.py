@@ -38,7 +38,7 @@ HOLD_STEPS = 5     # still steps at home before and after an action
 
 @dataclass(frozen=True)
 class TeacherConfig:
-    right_m: float = 0.025     # R carries the block this far to the right
+    right_m: float = 0.02      # R carries the block this far to the right
     min_y: float = -0.03       # ... but not beyond here: the left hand must still reach it for K
     lift_m: float = 0.05       # U lifts by this much
     carry_lift_m: float = 0.02  # R and L carry the block this high above the bench

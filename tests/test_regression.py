@@ -21,7 +21,7 @@ from robots.demos import load_demos
 
 ROOT = Path(__file__).resolve().parent.parent
 CKPT = ROOT / "tests" / "data" / "regression" / "checkpoint"
-MAX_STEP_ERR = 0.10    # worst joint, worst step (shipped model: 0.066)
+MAX_STEP_ERR = 0.10    # worst joint, worst step (shipped model: 0.079)
 MEAN_ERR = 0.012       # mean over joints and steps (shipped model: 0.008)
 
 
@@ -48,10 +48,10 @@ def test_imagery_regenerates_the_teaching_sequence(brain, teaching, action):
 
 def test_trained_actions_are_enacted_in_the_simulator(brain):
     """Acting in MuJoCo from each learned IS (offsets -2..+2 cm, seeded sensor and actuator
-    noise): the shipped execution (half real, half predicted input) reaches the action's outcome
-    in at least 11 of 15 runs and more often than feeding back only the real sensors (the
-    paper's literal mode). The regression model on noise seeds 0, 1, 2: 12, 14, 14 against 10,
-    9, 8; the margin allows for another CPU's rounding changing a run or two."""
+    noise): the shipped execution (mostly predicted input, `mtrnn.execute.FEEDBACK`) reaches
+    the action's outcome in at least 11 of 15 runs and more often than feeding back only the
+    real sensors (the paper's literal mode). The regression model on noise seeds 0, 1, 2: 13,
+    13, 13 against 8, 7, 7; the margin allows for another CPU's rounding changing a run or two."""
     from mtrnn.execute import success_table
 
     def ok(**kw):
@@ -85,7 +85,7 @@ def test_the_novel_action_is_not_regenerated(brain, teaching):
 
 def test_training_from_scratch_reaches_the_stated_mse(tmp_path):
     """300 epochs of the shipped defaults (about 25 s on a 2-core CI machine) already reach the
-    paper's MSE 0.000733 (measured 0.00057 in the training objective)."""
+    paper's MSE 0.000733 (the shipped run's training MSE first reaches it at epoch 258)."""
     cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
                    loop=LoopConfig(epochs=300, checkpoint_every=300),
                    eval=EvalConfig(is_map_n=3, execute=False, recognize=False))
@@ -97,7 +97,7 @@ def test_training_from_scratch_reaches_the_stated_mse(tmp_path):
 @pytest.mark.slow
 def test_default_training_reaches_the_papers_mse(tmp_path):
     """The shipped defaults (1500 epochs, ~2 min here) end far below the paper's 0.000733 in
-    the paper's open-loop MSE (measured 0.00013)."""
+    the paper's open-loop MSE (measured 0.000154)."""
     cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
                    eval=EvalConfig(is_map_n=3, execute=False, recognize=False))
     summary = run(cfg, tmp_path / "run", log=lambda *_: None)

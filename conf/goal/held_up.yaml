@@ -2,7 +2,7 @@
 # Planning must report it as not reached within tolerance.
 name: held_up
 description: block held in the air above its start, robot at home (unreachable)
-block_x: 0.12
+block_x: 0.11
 block_y: 0.017
 yaw_deg: 0.0
 block_lift: 0.10

@@ -2,9 +2,9 @@
 # the robot at home, the neck settled on it. The pose is where the taught L leaves the block.
 name: left
 description: block standing in the left region, robot at home
-block_x: 0.13
+block_x: 0.12
 block_y: 0.054
-yaw_deg: 13.0
+yaw_deg: 14.0
 lying: false
 hold: false
 success: {second: L, min_y: 0.05}

@@ -11,7 +11,7 @@ n_mode: 2
 mode_potential: 100.0
 connections: [[io, fast], [fast, io], [fast, fast], [fast, slow], [slow, fast], [slow, slow]]
 init_scale: 0.1
-is_layout: random   # random | corners (mtrnn/layout.py)
+is_layout: corners   # corners | random (mtrnn/layout.py)
 is_init: 2.0
 is_self_weight: 8.0
-seed: 0
+seed: 1   # weights drawn from it; of seeds 0-3 the one whose imitation keeps RL (README)

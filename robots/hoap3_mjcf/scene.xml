@@ -75,7 +75,7 @@
       <geom class="scene_visual" type="box" size="0.015 0.015 0.17" pos="0.18 -0.32 -0.19" material="wood"/>
     </body>
 
-    <body name="block" pos="0.12 0.017 0.42">
+    <body name="block" pos="0.11 0.017 0.42">
       <freejoint name="block"/>
       <inertial pos="0 0 0" mass="0.1" diaginertia="6.67e-5 6.67e-5 2.67e-5"/>
       <geom name="block_collision" class="scene_collision" type="box" size="0.02 0.02 0.04"/>
@@ -125,7 +125,7 @@
          block, block standing at offset 0, demonstrator's glove parked at its chest. -->
     <key name="home"
       qpos="0 0.5236  0.69813 -0.20944 0 -1.9199  0.69813 0.20944 0 -1.9199
-            0.12 0.017 0.42 1 0 0 0  0.94543 -0.13524 -0.2761 -0.10785 1.8833"
+            0.11 0.017 0.42 1 0 0 0  0.94543 -0.13524 -0.2761 -0.10785 1.8833"
       ctrl="0.69813 -0.20944 0 -1.9199 0.69813 0.20944 0 -1.9199 0 0.5236"
       mpos="0.39 0.187 0.5"/>
   </keyframe>
