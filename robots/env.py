@@ -29,6 +29,7 @@ the arm targets (rad), drawn from a generator seeded by `EnvConfig.seed` at each
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
 import mujoco
@@ -52,8 +53,10 @@ MODES = ("self", "other")
 #: Block centre at offset 0 (m, world), 1.7 cm left of the midline. HOAP-3's shoulder roll cannot
 #: swing an arm across the midline, so each hand reaches only ~1-2 cm past it: from here both
 #: hands can grasp the block at +3 cm and the left hand can still knock it over after a right
-#: move from -3 cm (found by sweeping the teacher; 1.6 or 1.8 cm fails one of them).
-BLOCK_HOME = np.array([0.11, 0.017, 0.42])
+#: move from -3 cm (found by sweeping the teacher; 1.6 or 1.8 cm fails one of them). Declared
+#: once, as the block body's `pos` in scene.xml (its `home` keyframe must agree; tests check it).
+BLOCK_HOME = np.array([float(v) for v in ET.parse(SCENE_XML).find(
+    f".//body[@name='{BLOCK_BODY}']").get("pos").split()])
 #: Where the demonstrator's glove rests (demonstrator frame: x toward its torso, z up from bench).
 GLOVE_PARK = np.array([0.27, 0.17, 0.12])
 

@@ -3,13 +3,20 @@
 import numpy as np
 import pytest
 
-from robots.env import EnvConfig, Hoap3Env
-from robots.model import CLASS_VALUES
+from robots.env import BLOCK_HOME, EnvConfig, Hoap3Env
+from robots.model import BLOCK_BODY, CLASS_VALUES
 
 
 @pytest.fixture(scope="module")
 def env():
     return Hoap3Env()
+
+
+def test_block_home_is_the_scenes(env):
+    """The block's start is declared once in scene.xml; its `home` keyframe must agree."""
+    b = env.scene.block_qpos
+    np.testing.assert_array_equal(env.scene.home_qpos[b:b + 3], BLOCK_HOME)
+    np.testing.assert_array_equal(env.model.body(BLOCK_BODY).pos, BLOCK_HOME)
 
 
 def test_observation_shapes_and_ranges(env):
