@@ -6,8 +6,10 @@ reach the paper's MSE 0.000733; peak memory <= 2 GiB).
 Prints ms per epoch of the hand-written BPTT at the paper's sizes (IO 280, fast 100, slow 50,
 the 18 shipped training sequences) for teacher forcing (open_ratio 1) and the shipped default
 (open_ratio 0.7), beside autograd through the same forward as the baseline measured in this
-run; then trains with the shipped defaults until MSE <= 0.000733 and prints the epochs and wall
-time it took, and the process's peak RSS.
+run, and the floor set by the matrix products alone: the six small products a step needs
+(forward and backward, the shapes `MTRNN.bptt` multiplies) plus the weight gradients, timed
+bare in the same run; then trains with the shipped defaults until MSE <= 0.000733 and prints
+the epochs and wall time it took, and the process's peak RSS.
 """
 
 from __future__ import annotations
@@ -48,6 +50,38 @@ def autograd_epoch(model, q, mask, actions, mode, r):
     (mask * q * (torch.log(q + 1e-12) - torch.log(y + 1e-12))).sum().backward()
 
 
+def matmul_floor(B: int, T: int, N: int, k: int, C: int, dtype=torch.float32) -> float:
+    """ms per epoch of the products alone: per step y_c W_cc, x W_in, y_c W_out forward and
+    their three transposes backward (batch B), then the four weight gradients over all steps."""
+    g = torch.Generator().manual_seed(0)
+
+    def r(*s):
+        return torch.rand(*s, generator=g, dtype=dtype)
+
+    yc, x, ck, o = r(B, C), r(B, N), r(B, k), r(B, N)
+    Wcc, Win, Wout = r(C, C), r(N, k), r(k, N)
+    Wcc_b, Wout_b, Win_b = r(C, C), r(N, k), r(k, N)
+    tc, tk, to = r(B, C), r(B, k), r(B, N)
+    S, Sk, SC, SCk = r(C, (T - 1) * B), r(k, (T - 1) * B), r((T - 1) * B, C), r((T - 1) * B, k)
+    SN, SNt = r((T - 1) * B, N), r(N, (T - 1) * B)
+
+    def epoch():
+        for _ in range(T - 1):
+            torch.mm(yc, Wcc, out=tc)
+            torch.mm(x, Win, out=tk)
+            torch.mm(ck, Wout, out=to)
+        for _ in range(T - 1):
+            torch.mm(tc, Wcc_b, out=yc)
+            torch.mm(o, Wout_b, out=ck)
+            torch.mm(ck, Win_b, out=x)
+        Sk @ SN         # W_in (the k context rows that take IO input)
+        S @ SC          # W_cc
+        SNt @ SCk       # W_out (the k context columns that feed the IO units)
+        SN.sum(0), SC.sum(0)
+
+    return per_epoch(epoch, 20)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--epochs", type=int, default=3000, help="cap for the time-to-MSE run")
@@ -65,6 +99,11 @@ def main() -> None:
         ms = per_epoch(lambda r=r: m.bptt(q, mask, batch.actions, mode, r), 20)
         print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
               f"({base / ms:.1f}x autograd; target <= 15 ms)")
+    floor = matmul_floor(B, T, N, m._io_ctx(), m.n_ctx)
+    k = m._io_ctx()
+    flop = 2 * B * (T - 1) * (2 * (m.n_ctx**2 + 2 * N * k) + 2 * k * N + m.n_ctx**2)
+    print(f"matrix products alone (same shapes): {floor:7.1f} ms/epoch  ({flop / 1e6:.0f} MFLOP, "
+          f"{flop / floor / 1e6:.0f} GFLOP/s): the floor of any implementation on these cores")
     brain, batch = build(demos, TPMConfig(), MTRNNConfig(), torch.float32)
     loop = LoopConfig(epochs=args.epochs, checkpoint_every=10**9, stop_at_target=True)
     t0 = time.perf_counter()

@@ -17,7 +17,15 @@ import torch
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError, write_json
 from mtrnn.data import MODALITIES, make_batch
-from mtrnn.execute import FEEDBACK, LEAD, feedback_problems, format_table, success_table
+from mtrnn.execute import (
+    DECODE,
+    FEEDBACK,
+    LEAD,
+    decode_problems,
+    feedback_problems,
+    format_table,
+    success_table,
+)
 from mtrnn.model import MTRNNConfig
 from mtrnn.trainer import (
     LoopConfig,
@@ -52,6 +60,7 @@ class EvalConfig:
     lead: float = LEAD       # servo-lag lead of executed arm targets (mtrnn.execute; 0: none)
     # share of the real P, Vd, Vv codes in the input while acting (mtrnn.execute.FEEDBACK)
     feedback: list[float] = field(default_factory=lambda: list(FEEDBACK))
+    decode: str = DECODE     # how the predicted P code becomes the arm target (mtrnn.execute)
 
 
 @dataclass
@@ -92,6 +101,7 @@ def validate(cfg: TrainApp) -> list[str]:
     if cfg.resume and cfg.init_from:
         problems.append("resume and init_from exclude each other")
     problems += feedback_problems("eval.feedback", cfg.eval.feedback)
+    problems += decode_problems("eval.decode", cfg.eval.decode)
     if cfg.threads < 1:
         problems.append(f"threads must be >= 1, got {cfg.threads}")
     if cfg.dtype not in ("float32", "float64"):
@@ -231,7 +241,7 @@ def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) ->
             f"demonstrator sequences ({r['wall_s']:.1f} s)")
     if ev.execute:
         table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise,
-                              feedback=tuple(ev.feedback), lead=ev.lead)
+                              feedback=tuple(ev.feedback), lead=ev.lead, decode=ev.decode)
         out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}
         log("executed in the simulator (seeded noise):\n" + format_table(table))
     return out

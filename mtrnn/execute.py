@@ -2,8 +2,9 @@
 
 Each control step the robot's real P, Vd, Vv are encoded by the TPMs and fed to the network in
 self mode (by default mixed with a larger share of its own last prediction, see `FEEDBACK`); the
-decoded prediction P_hat(t+1) (Eq 2) becomes the arm's next position target. The outcome is
-judged from the block's pose by the world's own check (`robots.outcome.judge`).
+decoded prediction P_hat(t+1) becomes the arm's next position target (decoded by inverting Eq 1
+by default, Eq 2 as an option, see `DECODE`). The outcome is judged from the block's pose by
+the world's own check (`robots.outcome.judge`).
 """
 
 from __future__ import annotations
@@ -28,6 +29,28 @@ LEAD = 0.5   # measured: 25/45 and 24/45 successes over two noise seeds, against
 #: (0.5, 0.2, 0.2) 41 / 38 / 35 / 36, (0, 0, 0) (imagery played on the arms) 40 / 36 / 38 / 39,
 #: (0.5, 0.8, 0.8) 29 / 27 / 23 / 33; real vision shortens R's carry.
 FEEDBACK = (0.3, 0.2, 0.2)
+#: How the predicted P code becomes a posture: "inverse", the posture whose own Eq-1 code best
+#: explains the prediction (`tpm.som.SOM.invert`), or "mean", the paper's Eq 2. Eq 2's weighted
+#: mean lies inside the map's reference vectors and pulls the farthest reaches inward (through the
+#: map alone the taught R at -2 cm carries 1.8 cm instead of 2.2): measured on the four models of
+#: model seeds 0-3 (successes of 45, trained actions), "mean" 42 / 35 / 36 / 38, "inverse"
+#: 45 / 42 / 40 / 43.
+DECODE = "inverse"
+DECODES = ("inverse", "mean")
+
+
+def decode_problems(name: str, decode) -> list[str]:
+    """The config check of a decode setting (`DECODE`)."""
+    if decode in DECODES:
+        return []
+    return [f"{name} must be one of {', '.join(DECODES)}, got {decode!r}"]
+
+
+def posture(brain: Brain, y: torch.Tensor, decode: str = DECODE) -> np.ndarray:
+    """The scaled posture (..., 8) a prediction y (..., IO units) codes for (`DECODE`)."""
+    if decode == "mean":
+        return brain.decode(y)["P"]
+    return brain.maps["P"].invert(y[..., :brain.sizes[0]].double()).numpy()
 
 
 def feedback_problems(name: str, feedback) -> list[str]:
@@ -50,7 +73,7 @@ class Execution:
 def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: float = 0.0,
             steps: int = 150, seed: int | None = None,
             feedback: tuple[float, float, float] = FEEDBACK,
-            lead: float = LEAD) -> Execution:
+            lead: float = LEAD, decode: str = DECODE) -> Execution:
     """Act from one IS. `feedback` is, per modality (P, Vd, Vv), the share of the real sensor's
     code in the network's input, the rest being its own prediction: (1, 1, 1) is the paper's
     sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms, the default
@@ -58,13 +81,14 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
     input causes (training mixes 70 % real input, `loop.open_ratio`). The arm target is
     P_hat(t+1) + lead (P_hat(t+1) - P(t)): the position servos lag about a control step behind
     their target, and the network predicts the *measured* posture, so a lead term makes the
-    measured posture land on the prediction (lead 0 is the paper's literal rule).
+    measured posture land on the prediction (lead 0 is the paper's literal rule). `decode` is
+    how P_hat is read off the predicted code (`DECODE`; "mean" is the paper's Eq 2).
 
     It runs on one torch thread: more threads may split a sum differently, and a run's outcome
     can turn on such last-bit differences (measured: the same model's table changed between 1
     and 2 threads), so a seeded run gives the same outcome on any machine."""
     with one_thread():
-        return _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead)
+        return _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead, decode)
 
 
 @contextmanager
@@ -77,7 +101,7 @@ def one_thread():
         torch.set_num_threads(n)
 
 
-def _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead) -> Execution:
+def _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead, decode) -> Execution:
     obs = env.reset(offset_cm=offset_cm, mode="self", seed=seed)
     dt = brain.dtype
     state = brain.model.init_state(torch.as_tensor(is_value, dtype=dt).reshape(1, -1),
@@ -90,7 +114,7 @@ def _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead) -> Ex
         nonlocal state, y
         x = r * brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None]) + (1 - r) * y
         state, y = brain.model.step(state, x)
-        return brain.decode(y)["P"][0]
+        return posture(brain, y, decode)[0]
 
     return _act(env, obs, predict, steps, lead)
 
@@ -127,16 +151,17 @@ def trial_seed(seed: int, k: int, offset_cm: float = 0.0) -> int:
 
 
 def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, seed: int = 0,
-                 lead: float = LEAD) -> dict[str, dict]:
+                 lead: float = LEAD, decode: str = DECODE) -> dict[str, dict]:
     """Replay every taught self sequence's measured posture as arm targets (`follow`), raw and
-    after the P map's round trip (Eq 1 then Eq 2), `trials` times with seeded noise: how much
+    after the P map's round trip (Eq 1, then `decode`), `trials` times with seeded noise: how much
     of the execution gap the map's code alone accounts for. {sequence: {"raw": [labels],
     "tpm": [labels], "action": a}}."""
     env = Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed))
     out = {}
     for d in demos:
         code = brain.maps["P"].encode(torch.as_tensor(d.P, dtype=torch.float64))
-        courses = {"raw": d.P, "tpm": brain.maps["P"].decode(code).numpy()}
+        courses = {"raw": d.P, "tpm": (brain.maps["P"].decode(code) if decode == "mean" else
+                                       brain.maps["P"].invert(code)).numpy()}
         out[d.file] = {"action": d.action}
         for name, P in courses.items():
             out[d.file][name] = [follow(env, P, d.offset_cm, trial_seed(seed, k),
@@ -147,7 +172,8 @@ def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, see
 def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
                   noise: float = 0.01, seed: int = 0,
                   feedback: tuple[float, float, float] = FEEDBACK,
-                  lead: float = LEAD, workers: int | None = None) -> dict[str, dict]:
+                  lead: float = LEAD, workers: int | None = None, decode: str = DECODE,
+                  ) -> dict[str, dict]:
     """Execute each learned action at each offset, `trials` times with seeded sensor and
     actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}.
 
@@ -156,7 +182,7 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
     and `execute` runs on one torch thread: the table is the same whatever the number of
     workers or cores."""
     jobs = [(a, off, k) for a in actions for off in offsets for k in range(trials)]
-    args = (brain, noise, seed, feedback, lead)
+    args = (brain, noise, seed, feedback, lead, decode)
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     n = min(len(jobs), workers or cores or 1)
     if n > 1 and "fork" in mp.get_all_start_methods():
@@ -178,10 +204,10 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
 _WORKER: dict = {}
 
 
-def _worker_init(brain, noise, seed, feedback, lead) -> None:
+def _worker_init(brain, noise, seed, feedback, lead, decode) -> None:
     if mp.parent_process() is not None:
         torch.set_num_threads(1)         # one core per worker, no thread pool across the fork
-    _WORKER.update(brain=brain, seed=seed, feedback=feedback, lead=lead,
+    _WORKER.update(brain=brain, seed=seed, feedback=feedback, lead=lead, decode=decode,
                    env=Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed)))
 
 
@@ -191,7 +217,7 @@ def _worker_run(job) -> str:
     brain = w["brain"]
     ex = execute(brain, brain.is_of(a), w["env"], off, steps=brain.lengths[a],
                  seed=trial_seed(w["seed"], k, off),
-                 feedback=w["feedback"], lead=w["lead"])
+                 feedback=w["feedback"], lead=w["lead"], decode=w["decode"])
     return ex.outcome.label
 
 
@@ -216,6 +242,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--lead", type=float, default=LEAD,
                     help="servo-lag lead on the arm target (0: P_hat as is, the paper's rule)")
+    ap.add_argument("--decode", choices=DECODES, default=DECODE,
+                    help="how the predicted P code becomes the arm target (default %(default)s;"
+                         " mean: the paper's Eq 2)")
     ap.add_argument("--figure", metavar="PNG",
                     help="instead of the table: draw the block's course for each action at "
                          "offsets -2 and 0 cm (noise-free), taught vs executed with --feedback "
@@ -237,13 +266,14 @@ def main(argv: list[str] | None = None) -> None:
     if feedback_problems("--feedback", fb):
         ap.error(feedback_problems("--feedback", fb)[0])
     if a.figure:
-        courses_figure(brain, a.actions or brain.actions, fb, a.lead).savefig(a.figure, dpi=100)
+        courses_figure(brain, a.actions or brain.actions, fb, a.lead, decode=a.decode).savefig(
+            a.figure, dpi=100)
         print(f"wrote {a.figure}")
         return
     if a.replay:
         from robots.demos import load_demos
         rows = replay_table(brain, load_demos(DEMOS, modes=("self",)), a.trials, a.noise,
-                            a.seed, a.lead)
+                            a.seed, a.lead, a.decode)
         print(f"{'sequence':28s} {'raw':>7s} {'P map':>7s}")
         tot = {"raw": 0, "tpm": 0}
         for f, r in rows.items():
@@ -255,12 +285,12 @@ def main(argv: list[str] | None = None) -> None:
         print(f"{'all':28s} {tot['raw']:>3d} / {n} {tot['tpm']:>3d} / {n}")
         return
     table = success_table(brain, a.actions or brain.actions, tuple(a.offsets), a.trials,
-                          a.noise, a.seed, fb, a.lead)
+                          a.noise, a.seed, fb, a.lead, decode=a.decode)
     print(format_table(table))
 
 
 def courses_figure(brain: Brain, actions: list[str], feedback: tuple[float, float, float],
-                   lead: float = LEAD, offsets=(-2.0, 0.0)):
+                   lead: float = LEAD, offsets=(-2.0, 0.0), decode: str = DECODE):
     """`mtrnn.figures.execution_courses` for each action and offset, noise-free: the taught
     sequence (where one was recorded) and executions with `feedback` and with the real input."""
     from mtrnn.figures import execution_courses
@@ -275,7 +305,7 @@ def courses_figure(brain: Brain, actions: list[str], feedback: tuple[float, floa
             for label, fb in ((f"feedback {','.join(f'{v:g}' for v in feedback)}", feedback),
                               ("all-real input", (1.0, 1.0, 1.0))):
                 ex = execute(brain, brain.is_of(act), env, off, steps=brain.lengths[act],
-                             feedback=fb, lead=lead)
+                             feedback=fb, lead=lead, decode=decode)
                 runs[f"{label}: {ex.outcome.label}"] = ex.block
             panels.append({"title": f"{act} at {off:+g} cm", "runs": runs,
                            "taught": taught.get((act, off))})

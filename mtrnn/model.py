@@ -369,11 +369,19 @@ class MTRNN(torch.nn.Module):
         da_o = (kap_o * g_o[1:]).reshape(-1, N)                 # dE/da_o(t)
         yc_prev = y_c[:-1].reshape(-1, C)
         x_prev = x[:-1].reshape(-1, N)
+        # Only the first k context units exchange with the IO layer: the other rows of W_in's
+        # and columns of W_out's gradient are masked to zero anyway, so they are not computed
+        # (the kept entries are bit for bit those of the full product).
+        k = self._io_ctx()
+        g_in = torch.zeros(C, N, dtype=x.dtype)
+        g_in[:k] = da_c[:, :k].T @ x_prev
+        g_out = torch.zeros(N, C, dtype=x.dtype)
+        g_out[:, :k] = da_o.T @ yc_prev[:, :k]
         grads = {
-            "W_in": (da_c.T @ x_prev) * self.m_in,
+            "W_in": g_in * self.m_in,
             "W_cc": (da_c.T @ yc_prev) * self.m_cc,
             "b_c": da_c.sum(0),
-            "W_out": (da_o.T @ yc_prev) * self.m_out,
+            "W_out": g_out * self.m_out,
             "W_oo": (da_o.T @ x_prev) * self.m_oo if use_oo else torch.zeros_like(self.W_oo),
             "b_o": da_o.sum(0),
             "IS": torch.zeros_like(self.IS).index_add_(0, actions, g_c[0][:, self.is_idx]),

@@ -17,7 +17,7 @@ import torch
 
 from mtrnn.brain import Brain
 from mtrnn.checkpoint import write_json
-from mtrnn.execute import FEEDBACK, LEAD, execute, feedback_problems
+from mtrnn.execute import DECODE, FEEDBACK, LEAD, decode_problems, execute, feedback_problems
 from mtrnn.figures import log_figure
 from mtrnn.model import MTRNNConfig
 from mtrnn.planner import PlannerConfig, goal_distance, goal_of, grid_starts, search
@@ -40,9 +40,11 @@ class PlanApp:
     iis: IISConfig = field(default_factory=IISConfig)
     execute: bool = True
     offset_cm: float = 0.0
-    # how plans are acted out (as train.py's eval.feedback / eval.lead; see mtrnn.execute)
+    # how plans are acted out (as train.py's eval.feedback / eval.lead / eval.decode; see
+    # mtrnn.execute)
     feedback: list[float] = field(default_factory=lambda: list(FEEDBACK))
     lead: float = LEAD
+    decode: str = DECODE
     threads: int = 2   # torch threads, fixed for reproducible searches (as train.py's threads)
 
 
@@ -57,6 +59,7 @@ def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
 def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
     problems = cfg.goal.validate() + cfg.planner.validate()
     problems += feedback_problems("feedback", cfg.feedback)
+    problems += decode_problems("decode", cfg.decode)
     if cfg.threads < 1:
         problems.append(f"threads must be >= 1, got {cfg.threads}")
     if problems:
@@ -84,7 +87,8 @@ def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
                 f"{cfg.planner.starts} starts)")
         if cfg.execute:
             ex = execute(brain, torch.tensor(p["is"]), env, cfg.offset_cm,
-                         steps=p["t_star"] + 15, feedback=tuple(cfg.feedback), lead=cfg.lead)
+                         steps=p["t_star"] + 15, feedback=tuple(cfg.feedback), lead=cfg.lead,
+                         decode=cfg.decode)
             p["executed_outcome"] = ex.outcome.label
             p["executed_outcome_ok"] = reached(cfg.goal, ex.outcome, ex.block)
             p["final_block_y"] = float(ex.block[-1, 1])

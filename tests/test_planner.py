@@ -125,6 +125,7 @@ def test_left_goal_is_reached_by_ul_and_executed(brain, softmin):
     (["goal=nowhere"], "unknown goal 'nowhere'; goals: held_up, knocked_right, left"),
     (["model.n_fast=64"], "another model size (n_fast: checkpoint 100 vs config 64)"),
     (["feedback=[2,0,0]"], "feedback must be three shares in [0, 1]"),
+    (["decode=median"], "decode must be one of inverse, mean, got 'median'"),
     (["planner.startz=3"], "Key 'startz' not in 'PlannerConfig'"),
 ])
 def test_plan_py_bad_input_is_one_line(tmp_path, args, needle):

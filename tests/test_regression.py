@@ -48,10 +48,12 @@ def test_imagery_regenerates_the_teaching_sequence(brain, teaching, action):
 
 def test_trained_actions_are_enacted_in_the_simulator(brain):
     """Acting in MuJoCo from each learned IS (offsets -2..+2 cm, seeded sensor and actuator
-    noise): the shipped execution (mostly predicted input, `mtrnn.execute.FEEDBACK`) reaches
-    the action's outcome in at least 11 of 15 runs and more often than feeding back only the
-    real sensors (the paper's literal mode). The regression model on noise seeds 0, 1, 2: 13,
-    13, 13 against 8, 7, 7; the margin allows for another CPU's rounding changing a run or two."""
+    noise): the shipped execution (mostly predicted input, `mtrnn.execute.FEEDBACK`; arm targets
+    by inverting Eq 1, `mtrnn.execute.DECODE`) reaches the action's outcome in at least 12 of 15
+    runs and more often than feeding back only the real sensors (the paper's literal mode). The
+    regression model on noise seeds 0, 1, 2: 14, 14, 14 against 10, 8, 10 (with Eq 2's decode:
+    13, 13, 13 against 8, 7, 7); the margin allows for another CPU's rounding changing a run or
+    two."""
     from mtrnn.execute import success_table
 
     def ok(**kw):
@@ -60,7 +62,7 @@ def test_trained_actions_are_enacted_in_the_simulator(brain):
 
     mixed, table = ok()
     real, _ = ok(feedback=(1.0, 1.0, 1.0))
-    assert mixed >= 11, table
+    assert mixed >= 12, table
     assert mixed > real, (mixed, real)
 
 

@@ -35,3 +35,20 @@ def test_encode_decode():
     # a broad sigma blurs the code toward the map's mean: decoding gets worse
     som.cfg.sigma = 1.0
     assert (som.decode(som.encode(x)) - x).norm(dim=1).mean() > 2 * err
+
+
+def test_invert_undoes_the_border_pull_of_eq2():
+    """Eq 2's weighted mean pulls samples at the map's border toward its interior; the
+    maximum-likelihood decode (`SOM.invert`) brings them back out."""
+    g = np.random.default_rng(0)
+    x = torch.tensor(g.uniform(0.1, 0.9, (2000, 2)))
+    som = SOM(SOMConfig(rows=8, cols=8, sigma=0.003), 2).fit(x)
+    edge = x[(x - 0.5).abs().max(1).values > 0.38]
+    q = som.encode(edge)
+    mean_err = (som.decode(q) - edge).norm(dim=1).mean()
+    inv_err = (som.invert(q) - edge).norm(dim=1).mean()
+    assert inv_err < 0.7 * mean_err
+    # the pull is inward: Eq 2 lands nearer the centre than the sample
+    assert ((som.decode(q) - 0.5).abs().max(1).values < (edge - 0.5).abs().max(1).values
+            ).double().mean() > 0.8
+    torch.testing.assert_close(som.invert(q, iters=0), som.decode(q))

@@ -100,11 +100,13 @@ def test_other_model_size_is_refused(first_run):
 
 
 def test_bad_values_fail_before_training(tmp_path):
-    with pytest.raises(ValueError, match="optim.lr must be > 0.*unknown actions.*eval.feedback"):
+    with pytest.raises(ValueError, match="optim.lr must be > 0.*unknown actions.*eval.feedback"
+                                         ".*eval.decode must be one of inverse, mean, got 'max'"):
         cfg = quick()
         cfg.optim.lr = -1
         cfg.data.actions = ["RK", "ZZ"]
         cfg.eval.feedback = [0.5, 1.5]
+        cfg.eval.decode = "max"
         run(cfg, tmp_path / "x", log=lambda *_: None)
     assert not (tmp_path / "x").exists()
 

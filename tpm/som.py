@@ -10,6 +10,13 @@ is deterministic for a seed, vectorised over all samples and runs on CPU or GPU.
 
 sigma is the paper's 0.1 by default; because squared distances grow with a modality's dimension
 (8 arm joints, 2 neck joints, 192 retina cells) the config gives each map its own sigma.
+
+Eq 2 is a weighted mean of reference vectors, so it lies inside their hull: a sample near the
+map's border decodes pulled toward the interior (the SOM border effect; the arm's farthest
+reaches come back short). `invert` is the maximum-likelihood alternative, the x whose own Eq-1
+code best explains y: it minimises KL(y || q(x)), whose gradient is
+(2 / sigma) (sum_i q_i(x) k_i - sum_i y_i k_i), by descent with step sigma / 2 from Eq 2's
+estimate, i.e. x <- x + (Eq2(y) - Eq2(q(x))).
 """
 
 from __future__ import annotations
@@ -75,6 +82,15 @@ class SOM(torch.nn.Module):
     def decode(self, y: torch.Tensor) -> torch.Tensor:
         """Eq 2: (..., units) activations -> (..., dim) sensor vector."""
         return y.to(self.ref) @ self.ref
+
+    def invert(self, y: torch.Tensor, iters: int = 10) -> torch.Tensor:
+        """(..., units) activations -> (..., dim): the maximum-likelihood decode (module
+        docstring), `iters` steps from Eq 2's estimate; 0 steps is Eq 2."""
+        m = self.decode(y)
+        x = m
+        for _ in range(iters):
+            x = x + (m - self.decode(self.encode(x)))
+        return x
 
     def quantisation_error(self, x: torch.Tensor) -> float:
         """Mean distance from each sample to its best-matching reference vector."""
