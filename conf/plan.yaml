@@ -10,7 +10,7 @@ checkpoint: outputs/latest
 execute: true
 offset_cm: 0.0
 threads: 2                  # torch threads, fixed for reproducible searches
-feedback: [0.3, 0.2, 0.2]   # share of the real P, Vd, Vv codes while acting (1: the paper's)
+feedback: [0.3, 0.5, 0.2]   # share of the real P, Vd, Vv codes while acting (1: the paper's)
 lead: 0.5                   # servo-lag lead on the arm targets (0: the paper's literal rule)
 decode: inverse             # predicted P code -> arm target: inverse of Eq 1 (mean: Eq 2)
 planner:

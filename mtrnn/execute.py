@@ -25,10 +25,16 @@ from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
 LEAD = 0.5   # measured: 25/45 and 24/45 successes over two noise seeds, against 21 and 18 at 0
 #: Share of the real sensors' codes (P, Vd, Vv) in the input while acting, the rest the
 #: network's own prediction. Measured on the four models of model seeds 0-3 (successes of 45,
-#: trained actions): (0.5, 0.5, 0.5) 34 / 35 / 30 / 37, (0.3, 0.2, 0.2) 42 / 35 / 36 / 38,
-#: (0.5, 0.2, 0.2) 41 / 38 / 35 / 36, (0, 0, 0) (imagery played on the arms) 40 / 36 / 38 / 39,
-#: (0.5, 0.8, 0.8) 29 / 27 / 23 / 33; real vision shortens R's carry.
-FEEDBACK = (0.3, 0.2, 0.2)
+#: trained actions), with Eq 2's decode: (0.5, 0.5, 0.5) 34 / 35 / 30 / 37, (0.3, 0.2, 0.2)
+#: 42 / 35 / 36 / 38, (0.5, 0.2, 0.2) 41 / 38 / 35 / 36, (0, 0, 0) (imagery played on the arms)
+#: 40 / 36 / 38 / 39, (0.5, 0.8, 0.8) 29 / 27 / 23 / 33: real vision shortens R's carry. With
+#: the inverse decode (`DECODE`), first models / the same after imitation (RK, UK, UL) / the
+#: imitated RL of 15: (0.3, 0.2, 0.2) 45 / 42 / 40 / 43, 45 / 39 / 45 / 44, 3 / 10 / 7 / 7;
+#: (0.3, 0.5, 0.2) 45 / 43 / 42 / 44, 44 / 39 / 43 / 42, 2 / 15 / 5 / 8; (0.3, 0.4, 0.2) 172,
+#: 172 and 26 in all; (0.3, 0.7, 0.2) 170, 167, 26; (0.3, 1, 0.2) 162, 156, 23. The real neck
+#: angles tell where the block is (the neck tracks it), and most misses left are at the untaught
+#: -1 cm, where the hands aim as if the block were at 0 and push it left before they close.
+FEEDBACK = (0.3, 0.5, 0.2)
 #: How the predicted P code becomes a posture: "inverse", the posture whose own Eq-1 code best
 #: explains the prediction (`tpm.som.SOM.invert`), or "mean", the paper's Eq 2. Eq 2's weighted
 #: mean lies inside the map's reference vectors and pulls the farthest reaches inward (through the
@@ -77,7 +83,7 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
     """Act from one IS. `feedback` is, per modality (P, Vd, Vv), the share of the real sensor's
     code in the network's input, the rest being its own prediction: (1, 1, 1) is the paper's
     sensory-guided mode, (0, 0, 0) plays the imagery open-loop on the arms, the default
-    (0.3, 0.2, 0.2) keeps the real world in the loop while damping the drift a purely real
+    `FEEDBACK` keeps the real world in the loop while damping the drift a purely real
     input causes (training mixes 70 % real input, `loop.open_ratio`). The arm target is
     P_hat(t+1) + lead (P_hat(t+1) - P(t)): the position servos lag about a control step behind
     their target, and the network predicts the *measured* posture, so a lead term makes the
