@@ -103,7 +103,8 @@ def main() -> None:
     k = m._io_ctx()
     flop = 2 * B * (T - 1) * (2 * (m.n_ctx**2 + 2 * N * k) + 2 * k * N + m.n_ctx**2)
     print(f"matrix products alone (same shapes): {floor:7.1f} ms/epoch  ({flop / 1e6:.0f} MFLOP, "
-          f"{flop / floor / 1e6:.0f} GFLOP/s): the floor of any implementation on these cores")
+          f"{flop / floor / 1e6:.0f} GFLOP/s): the floor of this algorithm on these cores; "
+          f"the rest of an epoch is the elementwise ops between them")
     brain, batch = build(demos, TPMConfig(), MTRNNConfig(), torch.float32)
     loop = LoopConfig(epochs=args.epochs, checkpoint_every=10**9, stop_at_target=True)
     t0 = time.perf_counter()
