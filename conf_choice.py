@@ -1,5 +1,5 @@
-"""One clear line for an unknown config-group option (`goal=`, `scenario=`), before Hydra's
-multi-line error."""
+"""One clear line for a bad command line of an entry point (a misspelt key, a wrong value, an
+unknown config-group option such as `goal=` or `scenario=`), before Hydra's multi-line error."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ CONF = Path(__file__).resolve().parent / "conf"
 
 
 def check_choice(argv: list[str], group: str, prog: str) -> None:
+    """An unknown option of config group `group` stops with one line listing the options."""
     known = sorted(p.stem for p in (CONF / group).glob("*.yaml"))
     for a in argv:
         if a.startswith(f"{group}="):
@@ -20,10 +21,14 @@ def check_choice(argv: list[str], group: str, prog: str) -> None:
                     sys.exit(2)
 
 
-def check_overrides(argv: list[str], config_name: str, prog: str) -> None:
+def check_overrides(argv: list[str], config_name: str, prog: str,
+                    groups: tuple[str, ...] = ()) -> None:
     """Compose the config with the command line's overrides before Hydra runs, so that a wrong
     key, a wrong value or an unknown group option stops with one line (Hydra's own message
-    spans several). Flags (`-m`, `--cfg`, ...) and `hydra.` overrides are left to Hydra."""
+    spans several); an unknown option of one of `groups` gets the list of its options (as
+    `check_choice`). Flags (`-m`, `--cfg`, ...) and `hydra.` overrides are left to Hydra."""
+    for group in groups:
+        check_choice(argv, group, prog)
     if any(a.startswith("-") for a in argv):
         return
     from hydra import compose, initialize_config_dir

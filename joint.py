@@ -20,7 +20,7 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from conf_choice import check_choice, check_overrides
+from conf_choice import check_overrides
 from joint.app import JointApp, run_app
 
 ConfigStore.instance().store(name="joint_schema", node=JointApp)
@@ -37,6 +37,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    check_choice(sys.argv[1:], "scenario", "joint.py")
-    check_overrides(sys.argv[1:], "joint", "joint.py")
+    check_overrides(sys.argv[1:], "joint", "joint.py", groups=("scenario",))
     main()

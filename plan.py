@@ -18,7 +18,7 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from conf_choice import check_choice, check_overrides
+from conf_choice import check_overrides
 from mtrnn.plan_app import PlanApp, run
 
 ConfigStore.instance().store(name="plan_schema", node=PlanApp)
@@ -35,6 +35,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    check_choice(sys.argv[1:], "goal", "plan.py")
-    check_overrides(sys.argv[1:], "plan", "plan.py")
+    check_overrides(sys.argv[1:], "plan", "plan.py", groups=("goal",))
     main()

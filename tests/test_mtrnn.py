@@ -11,9 +11,10 @@ from mtrnn.trainer import LoopConfig, OptimConfig, TrainingDiverged
 def small(**kw):
     cfg = MTRNNConfig(io_groups=[5, 3, 4], n_fast=6, n_slow=5, init_scale=0.5, **kw)
     m = MTRNN(cfg, n_actions=3).double()
+    g = torch.Generator().manual_seed(0)   # not the global RNG: other tests draw from that
     with torch.no_grad():
-        m.b_c.normal_()
-        m.b_o.normal_()
+        m.b_c.normal_(generator=g)
+        m.b_o.normal_(generator=g)
     return m
 
 
