@@ -22,7 +22,11 @@ from robots.env import EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
 
-LEAD = 0.5   # measured: 25/45 and 24/45 successes over two noise seeds, against 21 and 18 at 0
+#: Servo-lag lead of the arm target (`execute`). Measured: 25/45 and 24/45 successes over two
+#: noise seeds, against 21 and 18 at 0 (old world, Eq 2); with `DECODE` and `FEEDBACK`, over
+#: the eight models of `FEEDBACK`'s sweep: 0.3 174, 168, RL 26; 0.5 174, 168, 30; 0.7 173,
+#: 171, 25.
+LEAD = 0.5
 #: Share of the real sensors' codes (P, Vd, Vv) in the input while acting, the rest the
 #: network's own prediction. Measured on the four models of model seeds 0-3 (successes of 45,
 #: trained actions), with Eq 2's decode: (0.5, 0.5, 0.5) 34 / 35 / 30 / 37, (0.3, 0.2, 0.2)
