@@ -99,8 +99,8 @@ def main() -> None:
         ms = per_epoch(lambda r=r: m.bptt(q, mask, batch.actions, mode, r), 20)
         print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
               f"({base / ms:.1f}x autograd; target <= 15 ms)")
-    floor = matmul_floor(B, T, N, m._io_ctx(), m.n_ctx)
     k = m._io_ctx()
+    floor = matmul_floor(B, T, N, k, m.n_ctx)
     flop = 2 * B * (T - 1) * (2 * (m.n_ctx**2 + 2 * N * k) + 2 * k * N + m.n_ctx**2)
     print(f"matrix products alone (same shapes): {floor:7.1f} ms/epoch  ({flop / 1e6:.0f} MFLOP, "
           f"{flop / floor / 1e6:.0f} GFLOP/s): the floor of this algorithm on these cores; "

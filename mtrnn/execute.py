@@ -21,6 +21,7 @@ from mtrnn.brain import Brain
 from robots.env import EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
+from tpm.som import SOM
 
 #: Servo-lag lead of the arm target (`execute`). Measured: 25/45 and 24/45 successes over two
 #: noise seeds, against 21 and 18 at 0 (old world, Eq 2); with `DECODE` and `FEEDBACK`, over
@@ -56,11 +57,15 @@ def decode_problems(name: str, decode) -> list[str]:
     return [f"{name} must be one of {', '.join(DECODES)}, got {decode!r}"]
 
 
+def decode_posture(som: SOM, code: torch.Tensor, decode: str = DECODE) -> torch.Tensor:
+    """The posture (..., 8) a P code (..., units) stands for, read by `decode` (`DECODE`)."""
+    return som.decode(code) if decode == "mean" else som.invert(code)
+
+
 def posture(brain: Brain, y: torch.Tensor, decode: str = DECODE) -> np.ndarray:
-    """The scaled posture (..., 8) a prediction y (..., IO units) codes for (`DECODE`)."""
-    if decode == "mean":
-        return brain.decode(y)["P"]
-    return brain.maps["P"].invert(y[..., :brain.sizes[0]].double()).numpy()
+    """The scaled posture (..., 8) a prediction y (..., IO units) codes for (`DECODE`); only
+    the P group is decoded."""
+    return decode_posture(brain.maps["P"], y[..., :brain.sizes[0]].double(), decode).numpy()
 
 
 def feedback_problems(name: str, feedback) -> list[str]:
@@ -170,8 +175,7 @@ def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, see
     out = {}
     for d in demos:
         code = brain.maps["P"].encode(torch.as_tensor(d.P, dtype=torch.float64))
-        courses = {"raw": d.P, "tpm": (brain.maps["P"].decode(code) if decode == "mean" else
-                                       brain.maps["P"].invert(code)).numpy()}
+        courses = {"raw": d.P, "tpm": decode_posture(brain.maps["P"], code, decode).numpy()}
         out[d.file] = {"action": d.action}
         for name, P in courses.items():
             out[d.file][name] = [follow(env, P, d.offset_cm, trial_seed(seed, k),
