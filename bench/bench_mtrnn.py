@@ -5,8 +5,9 @@ reach the paper's MSE 0.000733; peak memory <= 2 GiB).
 
 Prints ms per epoch of the hand-written BPTT at the paper's sizes (IO 280, fast 100, slow 50,
 the 18 shipped training sequences) for teacher forcing (open_ratio 1) and the shipped default
-(open_ratio 0.7), beside autograd through the same forward as the baseline measured in this
-run, and the floor set by the matrix products alone: the six small products a step needs
+(open_ratio 0.7), in one process and split into the shipped `loop.shards` over processes,
+beside autograd through the same forward as the baseline measured in this run, and the floor
+set by the matrix products alone: the six small products a step needs
 (forward and backward, the shapes `MTRNN.bptt` multiplies) plus the weight gradients, timed
 bare in the same run; then trains with the shipped defaults until MSE <= 0.000733 and prints
 the epochs and wall time it took, and the process's peak RSS.
@@ -27,6 +28,7 @@ sys.path.insert(0, str(ROOT))
 
 from mtrnn.brain import TPMConfig  # noqa: E402
 from mtrnn.model import MTRNNConfig  # noqa: E402
+from mtrnn.shards import ShardedBPTT  # noqa: E402
 from mtrnn.trainer import LoopConfig, OptimConfig, build, train_loop  # noqa: E402
 from robots.demos import load_demos  # noqa: E402
 
@@ -99,6 +101,12 @@ def main() -> None:
         ms = per_epoch(lambda r=r: m.bptt(q, mask, batch.actions, mode, r), 20)
         print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
               f"({base / ms:.1f}x autograd; target <= 15 ms)")
+    shards = LoopConfig().shards
+    with ShardedBPTT(m, q, mask, batch.actions, mode, shards) as sharded:
+        r = LoopConfig().open_ratio
+        ms = per_epoch(lambda: sharded(r), 20)
+        print(f"  the same in {shards} shards on {len(sharded.workers) + 1} processes: "
+              f"{ms:7.1f} ms/epoch  ({base / ms:.1f}x autograd)")
     k = m._io_ctx()
     floor = matmul_floor(B, T, N, k, m.n_ctx)
     flop = 2 * B * (T - 1) * (2 * (m.n_ctx**2 + 2 * N * k) + 2 * k * N + m.n_ctx**2)

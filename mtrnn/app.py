@@ -92,6 +92,8 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"loop.open_ratio must be in [0, 1], got {cfg.loop.open_ratio}")
     if cfg.loop.epochs < 1:
         problems.append(f"loop.epochs must be >= 1, got {cfg.loop.epochs}")
+    if cfg.loop.shards < 1:
+        problems.append(f"loop.shards must be >= 1, got {cfg.loop.shards}")
     bad = [a for a in cfg.data.actions if a not in ("RK", "RL", "UK", "UL")]
     if bad:
         problems.append(f"data.actions has unknown actions {bad}; known: RK, RL, UK, UL")

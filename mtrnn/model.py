@@ -21,8 +21,8 @@ config's `connections` (target <- source); the default is Yamashita & Tani's (20
 and the IS table are parameters.
 
 Training uses `bptt`: a hand-written backward pass of Eq 8-9 (the KL loss of Eq 6 summed over
-steps and unmasked IO units), which is several times faster than autograd on this small,
-long-unrolled network; `tests/test_mtrnn.py` checks it against autograd.
+steps and unmasked IO units, `mtrnn.bptt`), which is several times faster than autograd on this
+small, long-unrolled network; `tests/test_mtrnn.py` checks it against autograd.
 """
 
 from __future__ import annotations
@@ -30,6 +30,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import torch
+
+from mtrnn import bptt as _bptt
 
 GROUPS = ("io", "fast", "slow")
 DEFAULT_CONNECTIONS = (("io", "fast"), ("fast", "io"), ("fast", "fast"), ("fast", "slow"),
@@ -207,11 +209,11 @@ class MTRNN(torch.nn.Module):
         return {"y_o": torch.stack(ys, 1), "u_c": u_c, "y_c": torch.sigmoid(u_c)}
 
     # -- training: forward and hand-written backward (Eq 6, 8, 9, 10) --------------------------
-    @torch.no_grad()
     def bptt(self, q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor,
              mode: torch.Tensor, open_ratio: float = 1.0,
              ) -> tuple[float, float, dict[str, torch.Tensor]]:
-        """Forward over q (B, T, N) and gradients of the KL loss (Eq 6) by BPTT (Eq 8-10).
+        """Forward over q (B, T, N) and gradients of the KL loss (Eq 6) by BPTT (Eq 8-10), by
+        `mtrnn.bptt` (numpy; `mtrnn.shards.ShardedBPTT` splits a batch over processes).
 
         The IO input is x(t) = r q(t) + (1 - r) y_o(t) with r = `open_ratio`: 1 is the paper's
         open loop (teacher forcing); below 1 part of each prediction is fed back, as in closed
@@ -220,97 +222,8 @@ class MTRNN(torch.nn.Module):
         group of demonstrator sequences, for step 0 and for padding). Returns (loss per
         sequence, MSE per unmasked unit and step, grads by parameter name).
         """
-        B, T, N = q.shape
-        C = self.n_ctx
-        dt = q.dtype
-        r = float(open_ratio)
-        W_in, W_cc, W_out, W_oo = self.masked_weights()
-        use_oo = bool(self.m_oo.any())
-        # Mode units keep their clamped potential through lam = 1, kap = 0: no clamp op per step.
-        lam_c, kap_c = (1 - 1 / self.tau_c).clone(), (1 / self.tau_c).clone()
-        lam_c[self.mode_idx], kap_c[self.mode_idx] = 1.0, 0.0
-        lam_o, kap_o = 1 - 1 / self.cfg.tau_io, 1 / self.cfg.tau_io
-        Wk_cc = kap_c[:, None] * W_cc                            # kap folded into the weights
-        Wk_in = kap_c[:, None] * W_in
-        bk_c = kap_c * self.b_c
-        qT = q.transpose(0, 1).contiguous()                      # (T, B, N)
-        mT = mask.transpose(0, 1)
-        u_c = torch.empty(T, B, C, dtype=dt)
-        y_c = torch.empty(T, B, C, dtype=dt)
-        u_o = torch.zeros(T, B, N, dtype=dt)
-        y_o = torch.empty(T, B, N, dtype=dt)
-        x = torch.empty(T, B, N, dtype=dt)
-        u_c[0] = self.initial_potential(self.IS[actions], mode)
-        torch.sigmoid(u_c[0], out=y_c[0])
-        y_o[0] = qT[0]
-        x[0] = qT[0]
-        WkT_cc, WkT_in, WT_out = Wk_cc.T.contiguous(), Wk_in.T.contiguous(), W_out.T.contiguous()
-        if r == 1:
-            return self._bptt_open(qT, mT, actions, u_c, y_c, lam_c, kap_c, Wk_cc, WkT_cc,
-                                   WkT_in, bk_c, use_oo, W_out, W_oo)
-        rq = r * qT                                              # the real share of x(t)
-        # Only the first k context units exchange with the IO layer (the fast ones by default),
-        # so the IO matmuls use those columns alone: the skipped terms are exact zeros. Steps are
-        # views unbound once (no indexing op per use), and the out= / in-place forms only save
-        # copies: losses and gradients are bit for bit those of the plain full-width loop
-        # (checked on the shipped batch), so a seeded run's numbers do not change.
-        k = self._io_ctx()
-        WkT_in_k, WT_out_k = WkT_in[:, :k].contiguous(), WT_out[:k].contiguous()
-        W_out_k, Wk_in_k = W_out[:, :k].contiguous(), Wk_in[:k].contiguous()
-        U_c, Y_c, U_o, Y_o, X, RQ = (v.unbind(0) for v in (u_c, y_c, u_o, y_o, x, rq))
-        Y_og = [[y[:, a_:b_] for a_, b_ in self.bounds] for y in Y_o]
-        U_og = [[u[:, a_:b_] for a_, b_ in self.bounds] for u in U_o]
-        for t in range(T - 1):
-            a = torch.addcmul(bk_c, lam_c, U_c[t], out=U_c[t + 1])
-            a.addmm_(Y_c[t], WkT_cc)
-            a[:, :k].addmm_(X[t], WkT_in_k)
-            torch.sigmoid(a, out=Y_c[t + 1])
-            yck = Y_c[t][:, :k]
-            if lam_o == 0:
-                ao = torch.addmm(self.b_o, yck, WT_out_k, out=U_o[t + 1])
-            else:
-                ao = torch.addmm(self.b_o, yck, WT_out_k)
-            if use_oo:
-                ao.addmm_(X[t], W_oo.T)
-            if lam_o != 0:
-                U_o[t + 1].copy_(lam_o * U_o[t] + kap_o * ao)
-            for yg, ug in zip(Y_og[t + 1], U_og[t + 1], strict=True):
-                yg.copy_(torch.softmax(ug, -1))
-            torch.add(RQ[t + 1], Y_o[t + 1], alpha=1 - r, out=X[t + 1])
-        eps = 1e-12
-        kl = (mT * qT * (torch.log(qT + eps) - torch.log(y_o + eps))).sum()
-        err = mT * (y_o - qT)
-        mse = float((err**2).sum() / mT.sum().clamp_min(1))
-        dy = y_c * (1 - y_c)
-        g_c = torch.empty(T, B, C, dtype=dt)
-        g_o = torch.empty(T, B, N, dtype=dt)
-        g_c[T - 1] = 0.0
-        g_o[T - 1] = err[T - 1]
-        G_c, G_o, DY, ERR = g_c.unbind(0), g_o.unbind(0), dy.unbind(0), err.unbind(0)
-        grp = torch.empty(B, N, dtype=dt)                          # y_o * (group sum of y_o v)
-        grp_g = [grp[:, a_:b_] for a_, b_ in self.bounds]
-        g_c_next = G_c[T - 1]
-        for t in range(T - 2, -1, -1):
-            # Eq 9 for the context units; dE/du_o flows back to y_c(t) through a_o(t).
-            da_o = G_o[t + 1] if kap_o == 1 else kap_o * G_o[t + 1]
-            tmp = g_c_next @ Wk_cc
-            tmp[:, :k] += da_o @ W_out_k
-            tmp.mul_(DY[t])
-            g_c_next = torch.addcmul(tmp, lam_c, g_c_next, out=G_c[t])
-            if t == 0:
-                break
-            # Eq 9 for the IO units: y - y*, plus what the fed-back prediction caused.
-            dx = G_c[t + 1][:, :k] @ Wk_in_k                    # = dE/da_c(t) @ W_in
-            if use_oo:
-                dx.addmm_(da_o, W_oo)
-            yv = dx.mul_(1 - r).mul_(Y_o[t])
-            for yg, yvg, gg in zip(Y_og[t], (yv[:, a_:b_] for a_, b_ in self.bounds), grp_g,
-                                   strict=True):
-                torch.mul(yg, yvg.sum(-1, keepdim=True), out=gg)
-            go = torch.add(ERR[t], yv.sub_(grp), out=G_o[t])
-            if lam_o != 0:
-                go += lam_o * G_o[t + 1]
-        return self._grads(actions, x, y_c, g_c, g_o, kap_c, kap_o, use_oo, float(kl), mse)
+        return _bptt.combine([_bptt.run(_bptt.net(self, actions, mode),
+                                        _bptt.data(q, mask, actions), open_ratio)])
 
     def _io_ctx(self) -> int:
         """k such that exactly the first k context units connect with the IO layer (in either
@@ -318,76 +231,6 @@ class MTRNN(torch.nn.Module):
         io = self.m_in[:, 0].bool() | self.m_out[0].bool()
         k = int(io.sum())
         return k if bool(io[:k].all()) else self.n_ctx
-
-    def _bptt_open(self, qT, mT, actions, u_c, y_c, lam_c, kap_c, Wk_cc, WkT_cc, WkT_in, bk_c,
-                   use_oo, W_out, W_oo):
-        """`bptt` for open_ratio = 1 (teacher forcing): the IO input is the data, so the input
-        projections, the outputs and their error terms are each one matmul over all steps and
-        only the context recurrence is stepped."""
-        T, B, N = qT.shape
-        C = self.n_ctx
-        lam_o, kap_o = 1 - 1 / self.cfg.tau_io, 1 / self.cfg.tau_io
-        a_in = torch.addmm(bk_c, qT[:-1].reshape(-1, N), WkT_in).reshape(T - 1, B, C)
-        for t in range(T - 1):
-            a = torch.addcmul(a_in[t], lam_c, u_c[t]).addmm_(y_c[t], WkT_cc)
-            u_c[t + 1] = a
-            torch.sigmoid(a, out=y_c[t + 1])
-        ao = torch.addmm(self.b_o, y_c[:-1].reshape(-1, C), W_out.T)
-        if use_oo:
-            ao.addmm_(qT[:-1].reshape(-1, N), W_oo.T)
-        ao = ao.reshape(T - 1, B, N)
-        u_o = torch.zeros(T, B, N, dtype=qT.dtype)
-        if lam_o == 0:
-            u_o[1:] = ao
-        else:
-            for t in range(T - 1):
-                u_o[t + 1] = lam_o * u_o[t] + kap_o * ao[t]
-        y_o = torch.cat([qT[:1], self.softmax_groups(u_o[1:])], 0)
-        eps = 1e-12
-        kl = (mT * qT * (torch.log(qT + eps) - torch.log(y_o + eps))).sum()
-        err = mT * (y_o - qT)
-        mse = float((err**2).sum() / mT.sum().clamp_min(1))
-        g_o = err.clone()
-        if lam_o != 0:
-            for t in range(T - 2, 0, -1):
-                g_o[t] += lam_o * g_o[t + 1]
-        # dE/dy_c(t) through a_o(t), for t = 0 .. T-2, as one matmul
-        d_out = ((kap_o * g_o[1:]).reshape(-1, N) @ W_out).reshape(T - 1, B, C)
-        dy = y_c * (1 - y_c)
-        g_c = torch.empty(T, B, C, dtype=qT.dtype)
-        g_c[T - 1] = 0.0
-        for t in range(T - 2, -1, -1):
-            tmp = torch.addmm(d_out[t], g_c[t + 1], Wk_cc).mul_(dy[t])
-            g_c[t] = torch.addcmul(tmp, lam_c, g_c[t + 1])
-        return self._grads(actions, qT, y_c, g_c, g_o, kap_c, kap_o, use_oo, float(kl), mse)
-
-    def _grads(self, actions, x, y_c, g_c, g_o, kap_c, kap_o, use_oo, kl, mse):
-        T, B, N = x.shape
-        C = self.n_ctx
-        g_c[:, :, self.mode_idx] = 0.0
-        da_c = (kap_c * g_c[1:]).reshape(-1, C)                 # dE/da_c(t), t = 0 .. T-2
-        da_o = (kap_o * g_o[1:]).reshape(-1, N)                 # dE/da_o(t)
-        yc_prev = y_c[:-1].reshape(-1, C)
-        x_prev = x[:-1].reshape(-1, N)
-        # Only the first k context units exchange with the IO layer: the other rows of W_in's
-        # and columns of W_out's gradient are masked to zero anyway, so they are not computed
-        # (the kept entries are bit for bit those of the full product).
-        k = self._io_ctx()
-        g_in = torch.zeros(C, N, dtype=x.dtype)
-        g_in[:k] = da_c[:, :k].T @ x_prev
-        g_out = torch.zeros(N, C, dtype=x.dtype)
-        g_out[:, :k] = da_o.T @ yc_prev[:, :k]
-        grads = {
-            "W_in": g_in * self.m_in,
-            "W_cc": (da_c.T @ yc_prev) * self.m_cc,
-            "b_c": da_c.sum(0),
-            "W_out": g_out * self.m_out,
-            "W_oo": (da_o.T @ x_prev) * self.m_oo if use_oo else torch.zeros_like(self.W_oo),
-            "b_o": da_o.sum(0),
-            "IS": torch.zeros_like(self.IS).index_add_(0, actions, g_c[0][:, self.is_idx]),
-        }
-        grads = {k: v / B for k, v in grads.items()}
-        return kl / B, mse, grads
 
     # -- planning and recognition: gradients of a loss on closed-loop imagery w.r.t. the IS ----
     @torch.no_grad()

@@ -1,7 +1,8 @@
 """Training: TPMs first (on all teaching data), then the MTRNN by BPTT (Arie et al. 2011 Eq 6-10).
 
-Full-batch: every epoch runs all training sequences through `MTRNN.bptt` (KL loss of Eq 6,
-gradients of Eq 8-10) and takes one optimizer step. `optim.name = sgd` is the paper's plain
+Full-batch: every epoch runs all training sequences through the hand-written BPTT (KL loss of
+Eq 6, gradients of Eq 8-10; `mtrnn.bptt`, split over `loop.shards` processes by
+`mtrnn.shards`) and takes one optimizer step. `optim.name = sgd` is the paper's plain
 gradient descent (Eq 7, 10); the default Adam converges far faster. Gradients are clipped by
 global norm. A loss that turns NaN/inf or grows past `diverge_factor` x its first value stops
 training with a clear error instead of writing garbage. The loop is deterministic, so a run
@@ -25,6 +26,7 @@ from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
 from mtrnn.data import MODALITIES, Batch, make_batch
 from mtrnn.layout import action_distances, corner_layout
 from mtrnn.model import MTRNN, MTRNNConfig
+from mtrnn.shards import ShardedBPTT
 from robots.demos import Demo
 from tpm.som import SOM
 
@@ -49,6 +51,9 @@ class LoopConfig:
     stop_at_target: bool = False   # end training at the first epoch with MSE <= target_mse
     checkpoint_every: int = 250
     log_every: int = 25
+    # the batch's rows in this many shards (mtrnn.shards), run in parallel where there are
+    # cores: the float sums, and so the model, depend on it and not on the machine
+    shards: int = 2
 
 
 class TrainingDiverged(RuntimeError):
@@ -177,36 +182,37 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
     t0 = time.perf_counter() - h["wall_s"]
     bar = tqdm(range(start_epoch, loop.epochs), initial=start_epoch, total=loop.epochs,
                desc="MTRNN", disable=not sys.stderr.isatty(), leave=False)
-    for epoch in bar:
-        loss, mse, grads = model.bptt(q, mask, batch.actions, mode, loop.open_ratio)
-        if first_loss is None:
-            first_loss = loss
-        if not math.isfinite(loss) or loss > optim_cfg.diverge_factor * first_loss:
-            raise TrainingDiverged(
-                f"epoch {epoch}: loss {loss:.4g} (first {first_loss:.4g}) diverged; lower "
-                f"optim.lr (now {optim_cfg.lr}) or set optim.clip (now {optim_cfg.clip})")
-        # the weights that reached the target are kept: no step after it
-        done = loop.stop_at_target and mse <= loop.target_mse
-        if not done:
-            for p, n in zip(params, names, strict=True):
-                p.grad = grads[n]
-            if optim_cfg.clip > 0:
-                torch.nn.utils.clip_grad_norm_(params, optim_cfg.clip)
-            opt.step()
-        h["loss"].append(loss)
-        h["mse"].append(mse)
-        if h["epoch_at_target"] is None and mse <= loop.target_mse:
-            h["epoch_at_target"] = epoch
-            h["wall_s_at_target"] = time.perf_counter() - t0
-        h["wall_s"] = time.perf_counter() - t0
-        if on_log and (epoch % loop.log_every == 0 or epoch == loop.epochs - 1):
-            on_log(epoch, {"loss": loss, "mse": mse})
-        bar.set_postfix(loss=f"{loss:.2f}", mse=f"{mse:.2e}", refresh=False)
-        if on_checkpoint and ((epoch + 1) % loop.checkpoint_every == 0
-                              or epoch == loop.epochs - 1 or done):
-            on_checkpoint(epoch, opt, h)
-        if done:
-            break
+    with ShardedBPTT(model, q, mask, batch.actions, mode, loop.shards) as bptt:
+        for epoch in bar:
+            loss, mse, grads = bptt(loop.open_ratio)
+            if first_loss is None:
+                first_loss = loss
+            if not math.isfinite(loss) or loss > optim_cfg.diverge_factor * first_loss:
+                raise TrainingDiverged(
+                    f"epoch {epoch}: loss {loss:.4g} (first {first_loss:.4g}) diverged; lower "
+                    f"optim.lr (now {optim_cfg.lr}) or set optim.clip (now {optim_cfg.clip})")
+            # the weights that reached the target are kept: no step after it
+            done = loop.stop_at_target and mse <= loop.target_mse
+            if not done:
+                for p, n in zip(params, names, strict=True):
+                    p.grad = grads[n]
+                if optim_cfg.clip > 0:
+                    torch.nn.utils.clip_grad_norm_(params, optim_cfg.clip)
+                opt.step()
+            h["loss"].append(loss)
+            h["mse"].append(mse)
+            if h["epoch_at_target"] is None and mse <= loop.target_mse:
+                h["epoch_at_target"] = epoch
+                h["wall_s_at_target"] = time.perf_counter() - t0
+            h["wall_s"] = time.perf_counter() - t0
+            if on_log and (epoch % loop.log_every == 0 or epoch == loop.epochs - 1):
+                on_log(epoch, {"loss": loss, "mse": mse})
+            bar.set_postfix(loss=f"{loss:.2f}", mse=f"{mse:.2e}", refresh=False)
+            if on_checkpoint and ((epoch + 1) % loop.checkpoint_every == 0
+                                  or epoch == loop.epochs - 1 or done):
+                on_checkpoint(epoch, opt, h)
+            if done:
+                break
     return h
 
 

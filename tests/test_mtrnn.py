@@ -53,6 +53,55 @@ def test_bptt_matches_autograd(extra, tau_io, ratio):
         torch.testing.assert_close(g, getattr(m, name).grad, rtol=1e-7, atol=1e-10, msg=name)
 
 
+def test_shards_add_up_to_the_batch_and_do_not_depend_on_processes():
+    """A run's numbers depend on the shard split only: the same shards computed here or in two
+    forked workers give the same bits (also after the weights change between epochs), and the
+    split is still the batch's gradient (up to float sums)."""
+    from mtrnn.shards import ShardedBPTT
+
+    m = small()
+    B, T = 5, 8
+    q = codes(m, B, T, seed=3)
+    mask = torch.ones_like(q)
+    mask[:, 0] = 0
+    actions, mode = torch.tensor([0, 1, 2, 1, 0]), torch.tensor([1.0, -1.0, 1.0, -1.0, 1.0])
+    whole = m.bptt(q, mask, actions, mode, 0.7)
+    with ShardedBPTT(m, q, mask, actions, mode, 2, processes=1) as here, \
+            ShardedBPTT(m, q, mask, actions, mode, 2, processes=2) as forked:
+        for _ in range(2):
+            a, b = here(0.7), forked(0.7)
+            assert (a[0], a[1]) == (b[0], b[1])
+            assert all(torch.equal(a[2][n], b[2][n]) for n in a[2])
+            with torch.no_grad():
+                m.W_cc.mul_(1.1)
+    assert a[0] != whole[0]                      # the weights did change
+    with ShardedBPTT(m, q, mask, actions, mode, 3, processes=2) as three:
+        c = three(0.7)
+    d = m.bptt(q, mask, actions, mode, 0.7)
+    assert c[0] == pytest.approx(d[0], rel=1e-12) and c[1] == pytest.approx(d[1], rel=1e-12)
+    for n in d[2]:
+        torch.testing.assert_close(c[2][n], d[2][n], rtol=1e-10, atol=1e-12, msg=n)
+
+
+def test_a_failing_shard_worker_is_one_clear_error():
+    from mtrnn.shards import ShardedBPTT
+
+    class Faulty(ShardedBPTT):            # fault injection: the forked worker's shard raises
+        def _run(self, model, j, open_ratio):
+            if j == 1:
+                raise FloatingPointError("shard 1 went wrong")
+            return super()._run(model, j, open_ratio)
+
+    m = small()
+    q = codes(m, 4, 6)
+    mask = torch.ones_like(q)
+    actions, mode = torch.tensor([0, 1, 2, 1]), torch.ones(4, dtype=torch.float64)
+    with Faulty(m, q, mask, actions, mode, 2, processes=2) as sharded:
+        with pytest.raises(RuntimeError, match=r"(?s)BPTT worker failed.*shard 1 went wrong"):
+            sharded(0.7)
+    assert not sharded.workers
+
+
 def test_structure_follows_the_paper():
     m = MTRNN(MTRNNConfig(), n_actions=3)
     assert m.n_io == 280 and m.n_ctx == 150
