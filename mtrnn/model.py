@@ -60,7 +60,7 @@ class MTRNNConfig:
     # Initial self-excitation of the IS units (bias -w/2 centres them): a latch-like start so
     # the intention survives the ~60 steps to where the actions branch. 0 disables.
     is_self_weight: float = 8.0
-    seed: int = 1                 # of seeds 0-3 the one whose imitation keeps RL (README)
+    seed: int = 1                 # of seeds 0-7 one of two executing 45/45 (README)
 
     def validate(self) -> list[str]:
         problems = []
