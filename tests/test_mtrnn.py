@@ -48,7 +48,7 @@ def test_bptt_matches_autograd(extra, tau_io, ratio):
     y = torch.stack(ys, 1)
     ref = (mask * q * (torch.log(q + 1e-12) - torch.log(y + 1e-12))).sum() / B
     ref.backward()
-    assert loss == pytest.approx(float(ref), rel=1e-10)
+    assert loss == pytest.approx(float(ref.detach()), rel=1e-10)
     for name, g in grads.items():
         torch.testing.assert_close(g, getattr(m, name).grad, rtol=1e-7, atol=1e-10, msg=name)
 
