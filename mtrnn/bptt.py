@@ -23,14 +23,18 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 EPS = 1e-12
+_BLAS: list[ThreadpoolController] = []
 
 
 @contextmanager
 def blas_one_thread():
-    with threadpool_limits(limits=1, user_api="blas"):
+    # one controller per process: finding the BLAS libraries again costs ~1.5 ms an epoch
+    if not _BLAS:
+        _BLAS.append(ThreadpoolController())
+    with _BLAS[0].limit(limits=1, user_api="blas"):
         yield
 
 
@@ -126,10 +130,9 @@ def _sigmoid(a: np.ndarray, out: np.ndarray) -> None:
 
 def _softmax_groups(u: np.ndarray, w: Net, out: np.ndarray) -> None:
     """Softmax per IO group (Eq 4) of the rows of u (M, N) into out."""
-    np.subtract(u, np.repeat(np.maximum.reduceat(u, w.starts, axis=1), w.sizes, axis=1),
-                out=out)
+    np.subtract(u, np.maximum.reduceat(u, w.starts, axis=1).repeat(w.sizes, axis=1), out=out)
     np.exp(out, out=out)
-    out /= np.repeat(np.add.reduceat(out, w.starts, axis=1), w.sizes, axis=1)
+    out /= np.add.reduceat(out, w.starts, axis=1).repeat(w.sizes, axis=1)
 
 
 def run(w: Net, d: Data, open_ratio: float) -> Result:
@@ -239,8 +242,8 @@ def _run(w: Net, d: Data, r: float) -> Result:
             dx *= (1 - r)
             dx *= y_o[t]                                     # yv = y_o * dE/dy_o
             go = g_o[t]
-            np.multiply(y_o[t], np.repeat(np.add.reduceat(dx, w.starts, axis=1), w.sizes,
-                                          axis=1), out=go)
+            np.multiply(y_o[t], np.add.reduceat(dx, w.starts, axis=1).repeat(w.sizes, axis=1),
+                        out=go)
             np.subtract(dx, go, out=go)                      # softmax Jacobian (Eq 4)
             go += err[t]
             if w.lam_o != 0:
