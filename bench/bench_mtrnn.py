@@ -97,10 +97,12 @@ def main() -> None:
           f"x {T} steps; torch {torch.__version__}, {torch.get_num_threads()} threads")
     base = per_epoch(lambda: autograd_epoch(m, q, mask, batch.actions, mode, 1.0), 5)
     print(f"autograd baseline (open loop):     {base:7.1f} ms/epoch")
-    for r in (1.0, LoopConfig().open_ratio):
-        ms = per_epoch(lambda r=r: m.bptt(q, mask, batch.actions, mode, r), 20)
-        print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
-              f"({base / ms:.1f}x autograd; target <= 15 ms)")
+    # both through ShardedBPTT, as training runs them: the batch is laid out once, not per epoch
+    with ShardedBPTT(m, q, mask, batch.actions, mode, 1) as whole:
+        for r in (1.0, LoopConfig().open_ratio):
+            ms = per_epoch(lambda r=r: whole(r), 20)
+            print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
+                  f"({base / ms:.1f}x autograd; target <= 15 ms)")
     shards = LoopConfig().shards
     with ShardedBPTT(m, q, mask, batch.actions, mode, shards) as sharded:
         r = LoopConfig().open_ratio

@@ -10,7 +10,6 @@ the world's own check (`robots.outcome.judge`).
 from __future__ import annotations
 
 import multiprocessing as mp
-import os
 from contextlib import contextmanager
 from dataclasses import dataclass
 
@@ -18,6 +17,7 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain
+from mtrnn.shards import cores
 from robots.env import EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
@@ -197,8 +197,7 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
     workers or cores."""
     jobs = [(a, off, k) for a in actions for off in offsets for k in range(trials)]
     args = (brain, noise, seed, feedback, lead, decode)
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    n = min(len(jobs), workers or cores or 1)
+    n = min(len(jobs), workers or cores() or 1)
     if n > 1 and "fork" in mp.get_all_start_methods():
         with mp.get_context("fork").Pool(n, _worker_init, args) as pool:
             labels = pool.map(_worker_run, jobs)

@@ -21,6 +21,7 @@ import torch
 from mtrnn.brain import Brain
 from mtrnn.data import make_batch
 from mtrnn.planner import logit, random_starts
+from mtrnn.shards import ShardedBPTT
 from robots.demos import Demo
 
 
@@ -48,10 +49,11 @@ def recognize(brain: Brain, demos: list[Demo], cfg: RecognizeConfig | None = Non
     mask = batch.mask.to(dt).repeat_interleave(S, 0)
     mode = batch.mode.to(dt).repeat_interleave(S, 0)
     opt = torch.optim.Adam([model.IS], lr=cfg.lr)
-    for _ in range(cfg.iterations):
-        _, _, grads = model.bptt(q, mask, rows, mode, 1.0)
-        model.IS.grad = grads["IS"] * (n * S)      # bptt averages over the batch
-        opt.step()
+    with ShardedBPTT(model, q, mask, rows, mode, shards=1) as bptt:   # laid out once
+        for _ in range(cfg.iterations):
+            _, _, grads = bptt(1.0)
+            model.IS.grad = grads["IS"] * (n * S)      # bptt averages over the batch
+            opt.step()
     with torch.no_grad():
         y = model.open_loop(model.IS, mode, q)["y_o"]
         kl = (mask * q * (torch.log(q + 1e-12) - torch.log(y + 1e-12))).sum((1, 2))

@@ -8,7 +8,7 @@ on any machine for a given `shards`. The workers share a parameter buffer and a 
 with this process (shared memory) and are told to go by a pipe; each epoch costs two copies of
 the ~185k parameters. The same split is what training over several machines would do.
 
-Measured on the 2-core VM: 2 shards on two processes take 0.85-1.05x the time of one shard in
+Measured on the 2-core VM: 2 shards on two processes take 0.85-1.2x the time of one shard in
 one process (its two vCPUs slow each other down: each half alone takes 0.6x); the split is
 for machines with free cores.
 """
@@ -26,6 +26,7 @@ from mtrnn import bptt
 
 
 def cores() -> int:
+    """The cores this process may run on."""
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 
 
