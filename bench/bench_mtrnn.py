@@ -5,7 +5,7 @@ reach the paper's MSE 0.000733; peak memory <= 2 GiB).
 
 Prints ms per epoch of the hand-written BPTT at the paper's sizes (IO 280, fast 100, slow 50,
 the 18 shipped training sequences) for teacher forcing (open_ratio 1) and the shipped default
-(open_ratio 0.7), in one process and split into the shipped `loop.shards` over processes,
+(open_ratio 0.7), in one process and split into two shards on two processes (`loop.shards`),
 beside autograd through the same forward as the baseline measured in this run, and the floor
 set by the matrix products alone: the six small products a step needs
 (forward and backward, the shapes `MTRNN.bptt` multiplies) plus the weight gradients, timed
@@ -103,7 +103,7 @@ def main() -> None:
             ms = per_epoch(lambda r=r: whole(r), 20)
             print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
                   f"({base / ms:.1f}x autograd; target <= 15 ms)")
-    shards = LoopConfig().shards
+    shards = 2
     with ShardedBPTT(m, q, mask, batch.actions, mode, shards) as sharded:
         r = LoopConfig().open_ratio
         ms = per_epoch(lambda: sharded(r), 20)

@@ -17,7 +17,7 @@ loop:
   epochs: 1500
   open_ratio: 0.7
   target_mse: 0.000733
-  shards: 2     # the batch split over processes (mtrnn.shards): the model depends on it, not on the cores
+  shards: 1     # the batch split over processes (mtrnn.shards): the model depends on it, not on the cores
 
 hydra:
   run:

@@ -4,16 +4,13 @@
 `MTRNN.bptt` and `mtrnn.shards.ShardedBPTT` call `run`; `MTRNN.step` is the same network for
 generation and `tests/test_mtrnn.py` checks these gradients against autograd through it.
 
-Why numpy and not torch: a step is ~25 small ops on (batch x 280) arrays and the time is their
-per-call cost, not arithmetic; numpy's ufuncs cost about half of torch's per call here, and
-`np.add.reduceat` does a softmax group's sums for all three groups in one call (measured: an
-epoch at open_ratio 0.7 took 0.5-0.7x the time of the torch loop it replaced, in the same
-process, on three occasions). BLAS runs on one thread (`blas_one_thread`): two threads made
-these small products slower (an epoch 69-84 ms against 55).
+The steps are stepped by `mtrnn.kernels` (compiled loops: an epoch is ~140 steps of small
+products and elementwise ops, and from Python each op's call overhead cost more than its
+arithmetic); the weight gradients (Eq 10) are whole-sequence products here. BLAS runs on one
+thread (`blas_one_thread`): two threads made these small products slower (an epoch 69-84 ms
+against 55, measured with the earlier numpy loop).
 
 The IO input is x(t) = r q(t) + (1 - r) y_o(t) with r = open_ratio (1: the paper's open loop).
-For r = 1 the input projections, the outputs and their error terms do not depend on the
-recurrence, so each is one product over all steps and only the context units are stepped.
 """
 
 from __future__ import annotations
@@ -24,6 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 from threadpoolctl import ThreadpoolController
+
+from mtrnn import kernels
 
 EPS = 1e-12
 _BLAS: list[ThreadpoolController] = []
@@ -97,7 +96,7 @@ class Data:
     q: np.ndarray
     mask: np.ndarray
     mq: np.ndarray          # mask * q
-    kl_const: float         # sum of mask q log q (the entropy part of Eq 6)
+    kl_const: float         # sum of mask q log q over t >= 1 (the entropy part of Eq 6)
     n_targets: float        # number of unmasked units x steps
     actions: np.ndarray
 
@@ -106,7 +105,8 @@ def data(q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor) -> Data:
     qT = np.ascontiguousarray(q.detach().numpy().transpose(1, 0, 2))
     mT = np.ascontiguousarray(mask.detach().numpy().transpose(1, 0, 2))
     mq = mT * qT
-    return Data(q=qT, mask=mT, mq=mq, kl_const=float((mq * np.log(qT + EPS)).sum()),
+    # step 0 is the given input, not a prediction: no loss term
+    return Data(q=qT, mask=mT, mq=mq, kl_const=float((mq[1:] * np.log(qT[1:] + EPS)).sum()),
                 n_targets=float(mT.sum()), actions=actions.numpy())
 
 
@@ -121,160 +121,59 @@ class Result:
     grads: dict[str, np.ndarray]
 
 
-def _sigmoid(a: np.ndarray, out: np.ndarray) -> None:
-    np.negative(a, out=out)
-    np.exp(out, out=out)          # overflows to inf for a < -88 (the -100 mode units): y = 0
-    out += 1
-    np.reciprocal(out, out=out)
-
-
-def _softmax_groups(u: np.ndarray, w: Net, out: np.ndarray) -> None:
-    """Softmax per IO group (Eq 4) of the rows of u (M, N) into out."""
-    np.subtract(u, np.maximum.reduceat(u, w.starts, axis=1).repeat(w.sizes, axis=1), out=out)
-    np.exp(out, out=out)
-    out /= np.add.reduceat(out, w.starts, axis=1).repeat(w.sizes, axis=1)
-
-
 def run(w: Net, d: Data, open_ratio: float) -> Result:
     """Forward over the batch and the gradients of the KL loss (see the module docstring)."""
-    with np.errstate(over="ignore"), blas_one_thread():
-        return _run(w, d, float(open_ratio))
-
-
-def _run(w: Net, d: Data, r: float) -> Result:
     qT = d.q
     T, B, N = qT.shape
     C, k = w.u0.shape[1], w.k
     dt = qT.dtype
-    u_c = np.empty((T, B, C), dt)
-    y_c = np.empty((T, B, C), dt)
-    y_o = np.empty((T, B, N), dt)
-    u_c[0] = w.u0
-    _sigmoid(u_c[0], y_c[0])
-    y_o[0] = qT[0]
-    tmp_c, tmp_k = np.empty((B, C), dt), np.empty((B, k), dt)
-    if r == 1:
-        x = qT
-        a_in = (qT[:-1].reshape(-1, N) @ w.WkT_in).reshape(T - 1, B, k)
-        for t in range(T - 1):
-            a = u_c[t + 1]
-            np.matmul(y_c[t], w.WkT_cc, out=a)
-            a[:, :k] += a_in[t]
-            np.multiply(w.lam_c, u_c[t], out=tmp_c)
-            a += tmp_c
-            a += w.bk_c
-            _sigmoid(a, y_c[t + 1])
-        u_o = (y_c[:-1, :, :k].reshape(-1, k) @ w.WT_out).reshape(T - 1, B, N)
-        u_o += w.b_o
-        if w.W_oo is not None:
-            u_o += (qT[:-1].reshape(-1, N) @ w.W_oo.T).reshape(T - 1, B, N)
-        if w.lam_o != 0:
-            u_o *= w.kap_o
-            for t in range(1, T - 1):
-                u_o[t] += w.lam_o * u_o[t - 1]
-        _softmax_groups(u_o.reshape(-1, N), w, y_o[1:].reshape(-1, N))
-    else:
-        x = np.empty((T, B, N), dt)
-        x[0] = qT[0]
-        rq = r * qT
-        u_o = np.zeros((B, N), dt)
-        ao = np.empty((B, N), dt)
-        for t in range(T - 1):
-            a = u_c[t + 1]
-            np.matmul(y_c[t], w.WkT_cc, out=a)
-            np.matmul(x[t], w.WkT_in, out=tmp_k)
-            a[:, :k] += tmp_k
-            np.multiply(w.lam_c, u_c[t], out=tmp_c)
-            a += tmp_c
-            a += w.bk_c
-            _sigmoid(a, y_c[t + 1])
-            np.matmul(y_c[t][:, :k], w.WT_out, out=ao)
-            ao += w.b_o
-            if w.W_oo is not None:
-                ao += x[t] @ w.W_oo.T
-            if w.lam_o == 0:
-                u_o = ao
-            else:
-                u_o = w.lam_o * u_o + w.kap_o * ao
-            _softmax_groups(u_o, w, y_o[t + 1])
-            np.multiply(y_o[t + 1], 1 - r, out=x[t + 1])
-            x[t + 1] += rq[t + 1]
-    kl = d.kl_const - float((d.mq * np.log(y_o + EPS)).sum())
-    err = d.mask * (y_o - qT)
-    sq_err = float(np.square(err).sum())
-    dy = y_c * (1 - y_c)
-    g_c = np.empty((T, B, C), dt)
-    g_o = err.copy() if r == 1 else np.empty((T, B, N), dt)
-    g_c[T - 1] = 0.0
-    g_o[T - 1] = err[T - 1]
-    if r == 1:
-        if w.lam_o != 0:
-            for t in range(T - 2, 0, -1):
-                g_o[t] += w.lam_o * g_o[t + 1]
-        # dE/dy_c(t) through a_o(t), for t = 0 .. T-2, as one product
-        d_out = ((w.kap_o * g_o[1:]).reshape(-1, N) @ w.W_out).reshape(T - 1, B, k)
-        for t in range(T - 2, -1, -1):
-            gc = g_c[t]
-            np.matmul(g_c[t + 1], w.Wk_cc, out=gc)
-            gc[:, :k] += d_out[t]
-            gc *= dy[t]
-            np.multiply(w.lam_c, g_c[t + 1], out=tmp_c)
-            gc += tmp_c
-    else:
-        dx = np.empty((B, N), dt)
-        for t in range(T - 2, -1, -1):
-            # Eq 9 for the context units; dE/du_o flows back to y_c(t) through a_o(t).
-            da_o = g_o[t + 1] if w.kap_o == 1 else w.kap_o * g_o[t + 1]
-            gc = g_c[t]
-            np.matmul(g_c[t + 1], w.Wk_cc, out=gc)
-            np.matmul(da_o, w.W_out, out=tmp_k)
-            gc[:, :k] += tmp_k
-            gc *= dy[t]
-            np.multiply(w.lam_c, g_c[t + 1], out=tmp_c)
-            gc += tmp_c
-            if t == 0:
-                break
-            # Eq 9 for the IO units: y - y*, plus what the fed-back prediction caused
-            # (dE/dx(t) = dE/da_c(t) W_in + dE/da_o(t) W_oo, times dx/dy_o = 1 - r).
-            np.matmul(g_c[t + 1][:, :k], w.Wk_in, out=dx)
-            if w.W_oo is not None:
-                dx += da_o @ w.W_oo
-            dx *= (1 - r)
-            dx *= y_o[t]                                     # yv = y_o * dE/dy_o
-            go = g_o[t]
-            np.multiply(y_o[t], np.add.reduceat(dx, w.starts, axis=1).repeat(w.sizes, axis=1),
-                        out=go)
-            np.subtract(dx, go, out=go)                      # softmax Jacobian (Eq 4)
-            go += err[t]
-            if w.lam_o != 0:
-                go += w.lam_o * g_o[t + 1]
-    return Result(kl=kl, sq_err=sq_err, n_targets=d.n_targets, rows=B,
-                  grads=_grads(w, d, x, y_c, g_c, g_o))
+    s = dt.type
+    u_c, y_c = np.empty((T, B, C), dt), np.empty((T, B, C), dt)
+    y_k = np.empty((T, B, k), dt)
+    y_o, x = np.empty((T, B, N), dt), np.empty((T, B, N), dt)
+    g_c, g_o = np.empty((T, B, C), dt), np.empty((T, B, N), dt)
+    has_oo = w.W_oo is not None
+    W_oo = w.W_oo if has_oo else np.zeros((1, 1), dt)
+    W_ooT = np.ascontiguousarray(W_oo.T)
+    ends = w.starts + w.sizes
+    r = s(open_ratio)
+    with blas_one_thread():
+        ll = kernels.forward(qT, d.mq, w.u0, w.WkT_cc, w.WkT_in, w.WT_out, W_ooT, has_oo, w.lam_c,
+                             w.bk_c, w.b_o, s(w.lam_o), s(w.kap_o), w.starts, ends, r,
+                             u_c, y_c, y_k, y_o, x)
+        sq_err = kernels.backward(qT, d.mask, y_c, y_o, w.Wk_cc, w.W_out, w.Wk_in, W_oo, has_oo,
+                                  w.lam_c, s(w.lam_o), s(w.kap_o), w.starts, ends, r, g_c,
+                                  g_o)
+        grads = _grads(w, d, x, y_c, y_k, g_c, g_o)
+    return Result(kl=d.kl_const - ll, sq_err=sq_err, n_targets=d.n_targets, rows=B, grads=grads)
 
 
-def _grads(w: Net, d: Data, x, y_c, g_c, g_o) -> dict[str, np.ndarray]:
-    """Eq 10: the weight, bias and IS gradients from the stepped error terms (sums over rows)."""
+def _grads(w: Net, d: Data, x, y_c, y_k, g_c, g_o) -> dict[str, np.ndarray]:
+    """Eq 10: the weight, bias and IS gradients from the stepped error terms (sums over rows).
+    The products run in torch: on torch's threads (the app's `threads`), where BLAS is held to
+    one thread for the stepped loops; these are large enough to gain from two."""
     T, B, N = x.shape
     C, k = y_c.shape[2], w.k
     g_c[:, :, w.mode_idx] = 0.0
     da_c = (w.kap_c * g_c[1:]).reshape(-1, C)                  # dE/da_c(t), t = 0 .. T-2
     da_o = (w.kap_o * g_o[1:]).reshape(-1, N)                  # dE/da_o(t)
-    yc_prev = y_c[:-1].reshape(-1, C)
-    x_prev = x[:-1].reshape(-1, N)
+    tc, to = torch.from_numpy(da_c), torch.from_numpy(da_o)
+    x_prev = torch.from_numpy(x[:-1].reshape(-1, N))
     # Only the first k context units exchange with the IO layer: the other rows of W_in's and
     # columns of W_out's gradient are masked to zero anyway, so they are not computed.
     g_in = np.zeros((C, N), x.dtype)
-    g_in[:k] = da_c[:, :k].T @ x_prev
+    g_in[:k] = (tc[:, :k].T @ x_prev).numpy()
     g_out = np.zeros((N, C), x.dtype)
-    g_out[:, :k] = da_o.T @ yc_prev[:, :k]
+    g_out[:, :k] = (to.T @ torch.from_numpy(y_k[:-1].reshape(-1, k))).numpy()
+    g_cc = (tc.T @ torch.from_numpy(y_c[:-1].reshape(-1, C))).numpy()
     g_is = np.zeros((w.n_actions, w.is_idx.stop - w.is_idx.start), x.dtype)
     np.add.at(g_is, d.actions, g_c[0][:, w.is_idx])
     return {
         "W_in": g_in * w.masks["W_in"],
-        "W_cc": (da_c.T @ yc_prev) * w.masks["W_cc"],
+        "W_cc": g_cc * w.masks["W_cc"],
         "b_c": da_c.sum(0),
         "W_out": g_out * w.masks["W_out"],
-        "W_oo": ((da_o.T @ x_prev) * w.masks["W_oo"] if w.W_oo is not None
+        "W_oo": ((to.T @ x_prev).numpy() * w.masks["W_oo"] if w.W_oo is not None
                  else np.zeros((N, N), x.dtype)),
         "b_o": da_o.sum(0),
         "IS": g_is,

@@ -52,8 +52,9 @@ class LoopConfig:
     checkpoint_every: int = 250
     log_every: int = 25
     # the batch's rows in this many shards (mtrnn.shards), run in parallel where there are
-    # cores: the float sums, and so the model, depend on it and not on the machine
-    shards: int = 2
+    # cores: the float sums, and so the model, depend on it and not on the machine. 1: on the
+    # 2-core VM two shards were slower (bench/bench_mtrnn.py)
+    shards: int = 1
 
 
 class TrainingDiverged(RuntimeError):
