@@ -21,11 +21,13 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import torch
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from mtrnn.bptt import blas_one_thread  # noqa: E402
 from mtrnn.brain import TPMConfig  # noqa: E402
 from mtrnn.model import MTRNNConfig  # noqa: E402
 from mtrnn.shards import ShardedBPTT  # noqa: E402
@@ -52,30 +54,34 @@ def autograd_epoch(model, q, mask, actions, mode, r):
     (mask * q * (torch.log(q + 1e-12) - torch.log(y + 1e-12))).sum().backward()
 
 
-def matmul_floor(B: int, T: int, N: int, k: int, C: int, dtype=torch.float32) -> float:
-    """ms per epoch of the products alone: per step y_c W_cc, x W_in, y_c W_out forward and
-    their three transposes backward (batch B), then the four weight gradients over all steps."""
-    g = torch.Generator().manual_seed(0)
+def matmul_floor(B: int, T: int, N: int, k: int, C: int) -> float:
+    """ms per epoch of the products alone, on the libraries the pass uses: per step y_c W_cc,
+    x W_in, y_c W_out forward and their three transposes backward (batch B; numpy's BLAS on
+    one thread, as `mtrnn.kernels`), then the four weight gradients over all steps (torch, as
+    `mtrnn.bptt._grads`)."""
+    rng = np.random.default_rng(0)
 
     def r(*s):
-        return torch.rand(*s, generator=g, dtype=dtype)
+        return rng.random(s, dtype=np.float32)
 
     yc, x, ck, o = r(B, C), r(B, N), r(B, k), r(B, N)
     Wcc, Win, Wout = r(C, C), r(N, k), r(k, N)
     Wcc_b, Wout_b, Win_b = r(C, C), r(N, k), r(k, N)
     tc, tk, to = r(B, C), r(B, k), r(B, N)
-    S, Sk, SC, SCk = r(C, (T - 1) * B), r(k, (T - 1) * B), r((T - 1) * B, C), r((T - 1) * B, k)
-    SN, SNt = r((T - 1) * B, N), r(N, (T - 1) * B)
+    M = (T - 1) * B
+    S, SC, SN, Sk = (torch.from_numpy(v) for v in (r(C, M), r(M, C), r(M, N), r(k, M)))
+    SNt, SCk = torch.from_numpy(r(N, M)), torch.from_numpy(r(M, k))
 
     def epoch():
-        for _ in range(T - 1):
-            torch.mm(yc, Wcc, out=tc)
-            torch.mm(x, Win, out=tk)
-            torch.mm(ck, Wout, out=to)
-        for _ in range(T - 1):
-            torch.mm(tc, Wcc_b, out=yc)
-            torch.mm(o, Wout_b, out=ck)
-            torch.mm(ck, Win_b, out=x)
+        with blas_one_thread():
+            for _ in range(T - 1):
+                np.dot(yc, Wcc, tc)
+                np.dot(x, Win, tk)
+                np.dot(ck, Wout, to)
+            for _ in range(T - 1):
+                np.dot(tc, Wcc_b, yc)
+                np.dot(o, Wout_b, ck)
+                np.dot(ck, Win_b, x)
         Sk @ SN         # W_in (the k context rows that take IO input)
         S @ SC          # W_cc
         SNt @ SCk       # W_out (the k context columns that feed the IO units)

@@ -18,9 +18,9 @@ Compiled once per machine and dtype (~10 s; `cache=True` keeps it under `__pycac
 `error_model="numpy"` (a division by zero gives inf, not an exception) and loops over row and
 group views starting at 0 (no negative-index wrap to check) are what let the loops vectorise.
 
-Sigmoid inputs are clipped to +-80 (y in [1.8e-35, 1]), softmax exponents to >= -87: the mode
-units' potentials of -100 then give y = 1.8e-35 instead of an underflow to denormals, which
-makes later products slow; neither changes a value beyond float32's resolution of the rest.
+Sigmoid inputs are clipped to +-80 and softmax exponents to [-87, 88], which keeps `_exp`'s
+2^z in float32's normal range: the mode units' potential of -100 gives y = 1.8e-35 instead
+of 0, far below float32's resolution of the units it feeds.
 """
 
 from __future__ import annotations
