@@ -68,6 +68,7 @@ def matmul_floor(B: int, T: int, N: int, k: int, C: int) -> float:
     Wcc, Win, Wout = r(C, C), r(N, k), r(k, N)
     Wcc_b, Wout_b, Win_b = r(C, C), r(N, k), r(k, N)
     tc, tk, to = r(B, C), r(B, k), r(B, N)
+    bc, bk, bn = r(B, C), r(B, k), r(B, N)      # backward's outputs: the inputs stay bounded
     M = (T - 1) * B
     S, SC, SN, Sk = (torch.from_numpy(v) for v in (r(C, M), r(M, C), r(M, N), r(k, M)))
     SNt, SCk = torch.from_numpy(r(N, M)), torch.from_numpy(r(M, k))
@@ -79,9 +80,9 @@ def matmul_floor(B: int, T: int, N: int, k: int, C: int) -> float:
                 np.dot(x, Win, tk)
                 np.dot(ck, Wout, to)
             for _ in range(T - 1):
-                np.dot(tc, Wcc_b, yc)
-                np.dot(o, Wout_b, ck)
-                np.dot(ck, Win_b, x)
+                np.dot(tc, Wcc_b, bc)
+                np.dot(o, Wout_b, bk)
+                np.dot(ck, Win_b, bn)
         Sk @ SN         # W_in (the k context rows that take IO input)
         S @ SC          # W_cc
         SNt @ SCk       # W_out (the k context columns that feed the IO units)

@@ -60,7 +60,7 @@ class MTRNNConfig:
     # Initial self-excitation of the IS units (bias -w/2 centres them): a latch-like start so
     # the intention survives the ~60 steps to where the actions branch. 0 disables.
     is_self_weight: float = 8.0
-    seed: int = 1                 # of seeds 0-7 one of two executing 45/45 (README)
+    seed: int = 1                 # of seeds 0-7 the one planning RL and UL (README)
 
     def validate(self) -> list[str]:
         problems = []
@@ -213,7 +213,8 @@ class MTRNN(torch.nn.Module):
              mode: torch.Tensor, open_ratio: float = 1.0,
              ) -> tuple[float, float, dict[str, torch.Tensor]]:
         """Forward over q (B, T, N) and gradients of the KL loss (Eq 6) by BPTT (Eq 8-10), by
-        `mtrnn.bptt` (numpy; `mtrnn.shards.ShardedBPTT` splits a batch over processes).
+        `mtrnn.bptt` (its time steps compiled in `mtrnn.kernels`; `mtrnn.shards.ShardedBPTT`
+        splits a batch over processes).
 
         The IO input is x(t) = r q(t) + (1 - r) y_o(t) with r = `open_ratio`: 1 is the paper's
         open loop (teacher forcing); below 1 part of each prediction is fed back, as in closed

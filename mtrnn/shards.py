@@ -8,8 +8,9 @@ on any machine for a given `shards`. The workers share a parameter buffer and a 
 with this process (shared memory) and are told to go by a pipe; each epoch costs two copies of
 the ~185k parameters. The same split is what training over several machines would do.
 
-Measured on the 2-core VM: 2 shards on two processes take 0.85-1.2x the time of one shard in
-one process (its two vCPUs slow each other down: each half alone takes 0.6x); the split is
+Measured on the 2-core VM: 2 shards on two processes took 0.85-1.2x the time of one shard in
+one process with the numpy loops and 1.4-1.5x with the compiled ones (its two vCPUs slow each
+other down, and one process already runs the weight-gradient products on both); the split is
 for machines with free cores.
 """
 

@@ -53,6 +53,29 @@ def test_bptt_matches_autograd(extra, tau_io, ratio):
         torch.testing.assert_close(g, getattr(m, name).grad, rtol=1e-7, atol=1e-10, msg=name)
 
 
+def test_float32_pass_matches_float64():
+    """Training runs in float32, where the compiled loops use their own exp polynomial and
+    clipped sigmoid inputs (`mtrnn.kernels`): its loss, MSE and gradients stay those of the
+    float64 pass (libm's exp) to float32 precision, with a -100 mode unit in the batch."""
+    m = small(tau_io=2.0)
+    B, T = 4, 12
+    q = codes(m, B, T, seed=5)
+    mask = torch.ones_like(q)
+    mask[:, 0] = 0
+    actions, mode = torch.tensor([0, 1, 2, 1]), torch.tensor([1.0, -1.0, 1.0, -1.0])
+    with torch.no_grad():
+        m.W_cc.mul_(4.0)                 # potentials well past the exp polynomial's small range
+    ref = m.bptt(q, mask, actions, mode, 0.7)
+    m32 = MTRNN(m.cfg, 3).float()
+    m32.load_state_dict({k: v.float() for k, v in m.state_dict().items()})
+    got = m32.bptt(q.float(), mask.float(), actions, mode.float(), 0.7)
+    assert got[0] == pytest.approx(ref[0], rel=1e-5)
+    assert got[1] == pytest.approx(ref[1], rel=1e-4)
+    for n, g in ref[2].items():
+        torch.testing.assert_close(got[2][n].double(), g, rtol=1e-4,
+                                   atol=1e-5 * float(g.abs().max()), msg=n)
+
+
 def test_shards_add_up_to_the_batch_and_do_not_depend_on_processes():
     """A run's numbers depend on the shard split only: the same shards computed here or in two
     forked workers give the same bits (also after the weights change between epochs), and the

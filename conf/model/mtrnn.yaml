@@ -14,4 +14,4 @@ init_scale: 0.1
 is_layout: corners   # corners | random (mtrnn/layout.py)
 is_init: 2.0
 is_self_weight: 8.0
-seed: 1   # weights drawn from it; of seeds 0-7 one of two executing 45/45, the better IIS map (README)
+seed: 1   # weights drawn from it; of seeds 0-7 the only one planning both RL and UL for goal=left (README)
