@@ -74,6 +74,23 @@ def _max(u):
 
 
 @njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
+def _sigmoid_of(e_flat, y, y_k, bits):
+    """y = sigmoid(u) (B, C) from e_flat = -clip(u, +-80) (B * C, overwritten), its first k
+    columns also into y_k (B, k); the caller fills e_flat in the loop that makes u."""
+    B, C = y.shape
+    k = y_k.shape[1]
+    one = np.ones(1, y.dtype)[0]
+    _exp(e_flat, bits, -88.0, 88.0)
+    e = e_flat.reshape(B, C)
+    for b in range(B):
+        yb, ykb, eb = y[b], y_k[b], e[b]
+        for i in range(C):
+            yb[i] = one / (one + eb[i])
+        for i in range(k):
+            ykb[i] = yb[i]
+
+
+@njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
 def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, lam_o, kap_o,
             starts, ends, r, u_c, y_c, y_k, y_o, x):
     """Fill u_c, y_c (T, B, C), y_k = y_c[..., :k], y_o and x (T, B, N) from q (T, B, N) and
@@ -98,12 +115,7 @@ def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, 
     for b in range(B):
         for i in range(C):
             e[b, i] = -min(max(u0[b, i], -lim), lim)
-    _exp(e_c, bits, -88.0, 88.0)
-    for b in range(B):
-        for i in range(C):
-            y_c[0, b, i] = one / (one + e[b, i])
-        for i in range(k):
-            y_k[0, b, i] = y_c[0, b, i]
+    _sigmoid_of(e_c, y_c[0], y_k[0], bits)
     ll = 0.0
     for t in range(T - 1):
         np.dot(y_c[t], WkT_cc, a)
@@ -120,14 +132,7 @@ def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, 
                 v = ab[i] + lam_c[i] * ub[i] + bk_c[i]
                 unb[i] = v
                 eb[i] = -min(max(v, -lim), lim)
-        _exp(e_c, bits, -88.0, 88.0)
-        yn, ykn = y_c[t + 1], y_k[t + 1]
-        for b in range(B):
-            ynb, ykb, eb = yn[b], ykn[b], e[b]
-            for i in range(C):
-                ynb[i] = one / (one + eb[i])
-            for i in range(k):
-                ykb[i] = ynb[i]
+        _sigmoid_of(e_c, y_c[t + 1], y_k[t + 1], bits)
         mq1 = mq[t + 1]
         for b in range(B):
             aob, aoob, uob = ao[b], aoo[b], u_o[b]
