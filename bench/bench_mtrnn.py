@@ -16,21 +16,25 @@ the epochs and wall time it took, and the process's peak RSS.
 from __future__ import annotations
 
 import argparse
+import os
 import resource
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
-import torch
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from mtrnn.bptt import blas_one_thread  # noqa: E402
+# first: mtrnn sets torch's OpenMP wait policy before torch loads (mtrnn.threads)
+import mtrnn  # noqa: E402,F401  # isort: skip
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+
+from mtrnn import bptt  # noqa: E402
 from mtrnn.brain import TPMConfig  # noqa: E402
 from mtrnn.model import MTRNNConfig  # noqa: E402
 from mtrnn.shards import ShardedBPTT  # noqa: E402
+from mtrnn.threads import blas_one_thread  # noqa: E402
 from mtrnn.trainer import LoopConfig, OptimConfig, build, train_loop  # noqa: E402
 from robots.demos import load_demos  # noqa: E402
 
@@ -101,7 +105,8 @@ def main() -> None:
     q, mask, mode = batch.q.float(), batch.mask.float(), batch.mode.float()
     B, T, N = q.shape
     print(f"paper sizes: IO {N}, fast {m.cfg.n_fast}, slow {m.cfg.n_slow}; {B} sequences "
-          f"x {T} steps; torch {torch.__version__}, {torch.get_num_threads()} threads")
+          f"x {T} steps; torch {torch.__version__}, {torch.get_num_threads()} threads (and "
+          f"lanes), GOMP_SPINCOUNT={os.environ.get('GOMP_SPINCOUNT')}")
     base = per_epoch(lambda: autograd_epoch(m, q, mask, batch.actions, mode, 1.0), 5)
     print(f"autograd baseline (open loop):     {base:7.1f} ms/epoch")
     # both through ShardedBPTT, as training runs them: the batch is laid out once, not per epoch
@@ -110,9 +115,14 @@ def main() -> None:
             ms = per_epoch(lambda r=r: whole(r), 20)
             print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
                   f"({base / ms:.1f}x autograd; target <= 15 ms)")
+    r = LoopConfig().open_ratio
+    d = bptt.data(q, mask, batch.actions)
+    for lanes in (torch.get_num_threads(), 1):
+        ms = per_epoch(lambda lanes=lanes: bptt.run(bptt.net(m, batch.actions, mode), d, r,
+                                                    lanes=lanes), 20)
+        print(f"  the pass alone, open_ratio {r:.1f}, {lanes} lane(s): {ms:7.1f} ms/epoch")
     shards = 2
     with ShardedBPTT(m, q, mask, batch.actions, mode, shards) as sharded:
-        r = LoopConfig().open_ratio
         ms = per_epoch(lambda: sharded(r), 20)
         print(f"  the same in {shards} shards on {len(sharded.workers) + 1} processes: "
               f"{ms:7.1f} ms/epoch  ({base / ms:.1f}x autograd)")
@@ -120,8 +130,8 @@ def main() -> None:
     floor = matmul_floor(B, T, N, k, m.n_ctx)
     flop = 2 * B * (T - 1) * (2 * (m.n_ctx**2 + 2 * N * k) + 2 * k * N + m.n_ctx**2)
     print(f"matrix products alone (same shapes): {floor:7.1f} ms/epoch  ({flop / 1e6:.0f} MFLOP, "
-          f"{flop / floor / 1e6:.0f} GFLOP/s): the floor of this algorithm on these cores; "
-          f"the rest of an epoch is the elementwise ops between them")
+          f"{flop / floor / 1e6:.0f} GFLOP/s): one lane's floor (the stepped products on one "
+          f"core, the weight gradients on torch's threads); lanes share the stepped part out")
     brain, batch = build(demos, TPMConfig(), MTRNNConfig(), torch.float32)
     loop = LoopConfig(epochs=args.epochs, checkpoint_every=10**9, stop_at_target=True)
     t0 = time.perf_counter()
@@ -131,8 +141,10 @@ def main() -> None:
         print(f"MSE {loop.target_mse} not reached in {args.epochs} epochs ({wall:.1f} s); "
               f"best {min(h['mse']):.6f}")
     else:
+        n = h["epoch_at_target"] + 1
         print(f"time to MSE <= {loop.target_mse}: {h['wall_s_at_target']:.1f} s "
-              f"({h['epoch_at_target'] + 1} epochs; target: train.py <= 60 s)")
+              f"({n} epochs, {1000 * h['wall_s_at_target'] / n:.1f} ms per training epoch with "
+              f"the clip and the Adam step; target: train.py <= 60 s)")
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"peak RSS: {rss:.0f} MiB (target <= 2048 MiB)")
 

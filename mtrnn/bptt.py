@@ -6,35 +6,36 @@ generation and `tests/test_mtrnn.py` checks these gradients against autograd thr
 
 The steps are stepped by `mtrnn.kernels` (compiled loops: an epoch is ~140 steps of small
 products and elementwise ops, and from Python each op's call overhead cost more than its
-arithmetic); the weight gradients (Eq 10) are whole-sequence products here. BLAS runs on one
-thread (`blas_one_thread`): two threads made these small products slower (an epoch 69-84 ms
-against 55, measured with the earlier numpy loop).
+arithmetic); the weight gradients (Eq 10) are whole-sequence products here. Each product runs
+on one BLAS thread (`blas_one_thread`: two threads made these small products slower, an epoch
+69-84 ms against 55 with the earlier numpy loop); instead the batch's rows are split into
+lanes stepped on separate threads at once (`mtrnn.threads.in_lanes`, cut by `lane_cuts`).
 
 The IO input is x(t) = r q(t) + (1 - r) y_o(t) with r = open_ratio (1: the paper's open loop).
 """
 
 from __future__ import annotations
 
-from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import torch
-from threadpoolctl import ThreadpoolController
 
 from mtrnn import kernels
+from mtrnn.threads import blas_one_thread, in_lanes
 
 EPS = 1e-12
-_BLAS: list[ThreadpoolController] = []
+#: Lanes are cut at multiples of this many rows: OpenBLAS's float32 kernels on the machines
+#: measured (Sapphire Rapids) work in blocks of 8 rows, so a row's numbers do not depend on
+#: the cut there (the same weights after 40 epochs with 1, 2 or 3 lanes); elsewhere they may,
+#: which is why the lanes follow torch's threads (the app's fixed `threads`).
+ROW_TILE = 8
 
 
-@contextmanager
-def blas_one_thread():
-    # one controller per process: finding the BLAS libraries again costs ~1.5 ms an epoch
-    if not _BLAS:
-        _BLAS.append(ThreadpoolController())
-    with _BLAS[0].limit(limits=1, user_api="blas"):
-        yield
+def lane_cuts(B: int, lanes: int) -> list[int]:
+    """Row boundaries of up to `lanes` lanes over B rows, cut at multiples of `ROW_TILE`."""
+    cuts = {min(B, ROW_TILE * round(B * i / (lanes * ROW_TILE))) for i in range(lanes)}
+    return sorted(cuts | {B})
 
 
 @dataclass
@@ -99,6 +100,9 @@ class Data:
     kl_const: float         # sum of mask q log q over t >= 1 (the entropy part of Eq 6)
     n_targets: float        # number of unmasked units x steps
     actions: np.ndarray
+    # `run`'s state arrays, kept from epoch to epoch: fresh ones cost page faults every epoch,
+    # which two lanes take in turn
+    work: dict = field(default_factory=dict, repr=False)
 
 
 def data(q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor) -> Data:
@@ -121,30 +125,38 @@ class Result:
     grads: dict[str, np.ndarray]
 
 
-def run(w: Net, d: Data, open_ratio: float) -> Result:
-    """Forward over the batch and the gradients of the KL loss (see the module docstring)."""
+def run(w: Net, d: Data, open_ratio: float, lanes: int | None = None) -> Result:
+    """Forward over the batch and the gradients of the KL loss (see the module docstring);
+    the rows' time steps are stepped in `lanes` threads at once (default: torch's thread
+    count; rows are independent until the weight gradients)."""
     qT = d.q
     T, B, N = qT.shape
     C, k = w.u0.shape[1], w.k
     dt = qT.dtype
     s = dt.type
-    u_c, y_c = np.empty((T, B, C), dt), np.empty((T, B, C), dt)
-    y_k = np.empty((T, B, k), dt)
-    y_o, x = np.empty((T, B, N), dt), np.empty((T, B, N), dt)
-    g_c, g_o = np.empty((T, B, C), dt), np.empty((T, B, N), dt)
+    if d.work.get("shape") != (C, k):
+        d.work.update(shape=(C, k), arrays=[np.empty((T, B, n), dt) for n in (C, C, k, N, N, C, N)])
+    u_c, y_c, y_k, y_o, x, g_c, g_o = d.work["arrays"]
     has_oo = w.W_oo is not None
     W_oo = w.W_oo if has_oo else np.zeros((1, 1), dt)
     W_ooT = np.ascontiguousarray(W_oo.T)
     ends = w.starts + w.sizes
     r = s(open_ratio)
-    with blas_one_thread():
+
+    def rows(b0: int, b1: int) -> tuple[float, float]:
         ll = kernels.forward(qT, d.mq, w.u0, w.WkT_cc, w.WkT_in, w.WT_out, W_ooT, has_oo, w.lam_c,
                              w.bk_c, w.b_o, s(w.lam_o), s(w.kap_o), w.starts, ends, r,
-                             u_c, y_c, y_k, y_o, x)
-        sq_err = kernels.backward(qT, d.mask, y_c, y_o, w.Wk_cc, w.W_out, w.Wk_in, W_oo, has_oo,
-                                  w.lam_c, s(w.lam_o), s(w.kap_o), w.starts, ends, r, g_c,
-                                  g_o)
+                             u_c, y_c, y_k, y_o, x, b0, b1)
+        sq = kernels.backward(qT, d.mask, y_c, y_o, w.Wk_cc, w.W_out, w.Wk_in, W_oo, has_oo,
+                              w.lam_c, s(w.lam_o), s(w.kap_o), w.starts, ends, r, g_c, g_o,
+                              b0, b1)
+        return ll, sq
+
+    cuts = lane_cuts(B, lanes or torch.get_num_threads())
+    with blas_one_thread():
+        sums = in_lanes(rows, list(zip(cuts[:-1], cuts[1:], strict=True)))
         grads = _grads(w, d, x, y_c, y_k, g_c, g_o)
+    ll, sq_err = (sum(v) for v in zip(*sums, strict=True))
     return Result(kl=d.kl_const - ll, sq_err=sq_err, n_targets=d.n_targets, rows=B, grads=grads)
 
 

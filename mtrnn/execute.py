@@ -10,14 +10,13 @@ the world's own check (`robots.outcome.judge`).
 from __future__ import annotations
 
 import multiprocessing as mp
-from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
 import torch
 
 from mtrnn.brain import Brain
-from mtrnn.shards import cores
+from mtrnn.threads import cores, torch_threads
 from robots.env import EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
@@ -102,18 +101,8 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
     It runs on one torch thread: more threads may split a sum differently, and a run's outcome
     can turn on such last-bit differences (measured: the same model's table changed between 1
     and 2 threads), so a seeded run gives the same outcome on any machine."""
-    with one_thread():
+    with torch_threads(1):
         return _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead, decode)
-
-
-@contextmanager
-def one_thread():
-    n = torch.get_num_threads()
-    torch.set_num_threads(1)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(n)
 
 
 def _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead, decode) -> Execution:

@@ -14,6 +14,8 @@ epoch), so float32 uses Cephes' expf polynomial (`_exp`, within 2 ulp of libm, v
 float64 keeps libm. fastmath lets sums be reassociated (vectorised) but never assumes no
 NaN/inf, so a diverging run still shows NaN; maxima run as four interleaved maxima (`_max`).
 Compiled once per machine and dtype (~10 s; `cache=True` keeps it under `__pycache__`).
+Each call steps the rows b0:b1 of the batch: rows are independent, and the kernels release the
+GIL (`nogil`), so `mtrnn.bptt.run` steps row ranges on separate threads at once.
 
 `error_model="numpy"` (a division by zero gives inf, not an exception) and loops over row and
 group views starting at 0 (no negative-index wrap to check) are what let the loops vectorise.
@@ -33,7 +35,7 @@ _LOG2E = 1.44269504088896341
 _LN2_HI, _LN2_LO = 0.693359375, -2.12194440e-4    # ln 2 split so z * ln2 is exact in float32
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _exp(v, bits, lo, hi):
     """v <- exp(clip(v, lo, hi)) in place; v 1-D contiguous, bits an int32 scratch as long."""
     if v.itemsize == 8:
@@ -59,7 +61,7 @@ def _exp(v, bits, lo, hi):
         v[i] *= scale[i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _max(u):
     """max of u (1-D) in four independent running maxima (vectorisable; max is exact in any
     order)."""
@@ -73,7 +75,7 @@ def _max(u):
     return max(max(m0, m1), max(m2, m3))
 
 
-@njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
+@njit(cache=True, nogil=True, fastmath=_FASTMATH, error_model="numpy")
 def _sigmoid_of(e_flat, y, y_k, bits):
     """y = sigmoid(u) (B, C) from e_flat = -clip(u, +-80) (B * C, overwritten), its first k
     columns also into y_k (B, k); the caller fills e_flat in the loop that makes u."""
@@ -90,13 +92,15 @@ def _sigmoid_of(e_flat, y, y_k, bits):
             ykb[i] = yb[i]
 
 
-@njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
+@njit(cache=True, nogil=True, fastmath=_FASTMATH, error_model="numpy")
 def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, lam_o, kap_o,
-            starts, ends, r, u_c, y_c, y_k, y_o, x):
-    """Fill u_c, y_c (T, B, C), y_k = y_c[..., :k], y_o and x (T, B, N) from q (T, B, N) and
-    the initial potentials u0 (B, C); return sum over t >= 1 of mq log y_o (the model's part
-    of Eq 6, as log-softmax: exact where y_o underflows)."""
-    T, B, N = q.shape
+            starts, ends, r, u_c, y_c, y_k, y_o, x, b0, b1):
+    """Fill rows b0:b1 of u_c, y_c (T, B, C), y_k = y_c[..., :k], y_o and x (T, B, N) from q
+    (T, B, N) and the initial potentials u0 (B, C); return the sum over those rows and t >= 1
+    of mq log y_o (the model's part of Eq 6, as log-softmax: exact where y_o underflows).
+    Rows are independent, so row ranges can run on separate threads (`nogil`)."""
+    T, N = q.shape[0], q.shape[2]
+    B = b1 - b0
     C = u0.shape[1]
     k = WkT_in.shape[1]
     G = starts.shape[0]
@@ -109,21 +113,23 @@ def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, 
     e, eo = e_c.reshape(B, C), e_o.reshape(B, N)
     bits = np.empty(B * max(C, N), np.int32)
     msum = np.empty((B, G), dt)
-    u_c[0] = u0
-    y_o[0] = q[0]
-    x[0] = q[0]
+    u0r = u0[b0:b1]
+    u_c[0, b0:b1] = u0r
+    y_o[0, b0:b1] = q[0, b0:b1]
+    x[0, b0:b1] = q[0, b0:b1]
     for b in range(B):
         for i in range(C):
-            e[b, i] = -min(max(u0[b, i], -lim), lim)
-    _sigmoid_of(e_c, y_c[0], y_k[0], bits)
+            e[b, i] = -min(max(u0r[b, i], -lim), lim)
+    _sigmoid_of(e_c, y_c[0, b0:b1], y_k[0, b0:b1], bits)
     ll = 0.0
     for t in range(T - 1):
-        np.dot(y_c[t], WkT_cc, a)
-        np.dot(x[t], WkT_in, ak)
-        np.dot(y_k[t], WT_out, ao)
+        xt = x[t, b0:b1]
+        np.dot(y_c[t, b0:b1], WkT_cc, a)
+        np.dot(xt, WkT_in, ak)
+        np.dot(y_k[t, b0:b1], WT_out, ao)
         if has_oo:
-            np.dot(x[t], W_ooT, aoo)
-        uc, un = u_c[t], u_c[t + 1]
+            np.dot(xt, W_ooT, aoo)
+        uc, un = u_c[t, b0:b1], u_c[t + 1, b0:b1]
         for b in range(B):
             ab, akb, ub, unb, eb = a[b], ak[b], uc[b], un[b], e[b]
             for i in range(k):
@@ -132,8 +138,8 @@ def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, 
                 v = ab[i] + lam_c[i] * ub[i] + bk_c[i]
                 unb[i] = v
                 eb[i] = -min(max(v, -lim), lim)
-        _sigmoid_of(e_c, y_c[t + 1], y_k[t + 1], bits)
-        mq1 = mq[t + 1]
+        _sigmoid_of(e_c, y_c[t + 1, b0:b1], y_k[t + 1, b0:b1], bits)
+        mq1 = mq[t + 1, b0:b1]
         for b in range(B):
             aob, aoob, uob = ao[b], aoo[b], u_o[b]
             if has_oo:
@@ -154,7 +160,7 @@ def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, 
                 ll += acc
                 msum[b, g] = msq
         _exp(e_o, bits, -87.0, 88.0)
-        yo, xn, qn = y_o[t + 1], x[t + 1], q[t + 1]
+        yo, xn, qn = y_o[t + 1, b0:b1], x[t + 1, b0:b1], q[t + 1, b0:b1]
         for b in range(B):
             for g in range(G):
                 lo, hi = starts[g], ends[g]
@@ -171,12 +177,14 @@ def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, 
     return ll
 
 
-@njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
+@njit(cache=True, nogil=True, fastmath=_FASTMATH, error_model="numpy")
 def backward(q, mask, y_c, y_o, Wk_cc, W_out, Wk_in, W_oo, has_oo, lam_c, lam_o, kap_o,
-             starts, ends, r, g_c, g_o):
-    """Fill the error terms g_c = dE/du_c (T, B, C) and g_o = dE/du_o (T, B, N) (Eq 9; through
-    the fed-back predictions where r < 1); return the masked squared error sum (y_o - q)^2."""
-    T, B, C = y_c.shape
+             starts, ends, r, g_c, g_o, b0, b1):
+    """Fill rows b0:b1 of the error terms g_c = dE/du_c (T, B, C) and g_o = dE/du_o (T, B, N)
+    (Eq 9; through the fed-back predictions where r < 1); return those rows' masked squared
+    error sum (y_o - q)^2."""
+    T, C = y_c.shape[0], y_c.shape[2]
+    B = b1 - b0
     N = y_o.shape[2]
     k = W_out.shape[1]
     G = starts.shape[0]
@@ -186,24 +194,25 @@ def backward(q, mask, y_c, y_o, Wk_cc, W_out, Wk_in, W_oo, has_oo, lam_c, lam_o,
     gcn, tk, gk = np.empty((B, C), dt), np.empty((B, k), dt), np.empty((B, k), dt)
     dx, dxo, da_o = np.empty((B, N), dt), np.empty((B, N), dt), np.empty((B, N), dt)
     sq = 0.0
-    g_c[T - 1] = zero
+    g_c[T - 1, b0:b1] = zero
+    mT, yT, qT, gT = mask[T - 1, b0:b1], y_o[T - 1, b0:b1], q[T - 1, b0:b1], g_o[T - 1, b0:b1]
     for b in range(B):
         acc = zero
-        mb, yb, qb, gb = mask[T - 1, b], y_o[T - 1, b], q[T - 1, b], g_o[T - 1, b]
+        mb, yb, qb, gb = mT[b], yT[b], qT[b], gT[b]
         for n in range(N):
             er = mb[n] * (yb[n] - qb[n])
             gb[n] = er
             acc += er * er
         sq += acc
     for t in range(T - 2, -1, -1):
-        go1, gc1 = g_o[t + 1], g_c[t + 1]
+        go1, gc1 = g_o[t + 1, b0:b1], g_c[t + 1, b0:b1]
         for b in range(B):
             db, gb = da_o[b], go1[b]
             for n in range(N):
                 db[n] = kap_o * gb[n]
         np.dot(gc1, Wk_cc, gcn)
         np.dot(da_o, W_out, tk)
-        yc, gc = y_c[t], g_c[t]
+        yc, gc = y_c[t, b0:b1], g_c[t, b0:b1]
         for b in range(B):
             gnb, tkb, ycb, gcb, g1b = gcn[b], tk[b], yc[b], gc[b], gc1[b]
             for i in range(k):
@@ -212,7 +221,7 @@ def backward(q, mask, y_c, y_o, Wk_cc, W_out, Wk_in, W_oo, has_oo, lam_c, lam_o,
                 gcb[i] = gnb[i] * ycb[i] * (one - ycb[i]) + lam_c[i] * g1b[i]
         if t == 0:
             break
-        go, yo, qt, mt = g_o[t], y_o[t], q[t], mask[t]
+        go, yo, qt, mt = g_o[t, b0:b1], y_o[t, b0:b1], q[t, b0:b1], mask[t, b0:b1]
         if r1 != zero:
             # what the fed-back prediction caused: dE/dx(t) (1 - r) through the softmax
             for b in range(B):

@@ -17,18 +17,13 @@ for machines with free cores.
 from __future__ import annotations
 
 import multiprocessing as mp
-import os
 import traceback
 
 import numpy as np
 import torch
 
 from mtrnn import bptt
-
-
-def cores() -> int:
-    """The cores this process may run on."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+from mtrnn.threads import cores
 
 
 class ShardedBPTT:

@@ -27,6 +27,7 @@ from mtrnn.data import MODALITIES, Batch, make_batch
 from mtrnn.layout import action_distances, corner_layout
 from mtrnn.model import MTRNN, MTRNNConfig
 from mtrnn.shards import ShardedBPTT
+from mtrnn.threads import torch_threads
 from robots.demos import Demo
 from tpm.som import SOM
 
@@ -39,6 +40,8 @@ class OptimConfig:
     clip: float = 10.0          # global gradient-norm clip; 0 disables
     is_lr_scale: float = 1.0    # the IS table's learning rate is lr times this
     diverge_factor: float = 100.0
+
+
 
 
 @dataclass
@@ -134,7 +137,9 @@ def make_optimizer(named: list[tuple[str, torch.nn.Parameter]], cfg: OptimConfig
     groups = [{"params": [p for n, p in named if n != "IS"]},
               {"params": [p for n, p in named if n == "IS"], "lr": cfg.lr * cfg.is_lr_scale}]
     if cfg.name == "adam":
-        return torch.optim.Adam(groups, lr=cfg.lr, betas=tuple(cfg.betas))
+        return torch.optim.Adam(groups, lr=cfg.lr, betas=tuple(cfg.betas),
+                                # the same numbers as the per-tensor loop, fewer calls
+                                foreach=True)
     if cfg.name == "sgd":
         return torch.optim.SGD(groups, lr=cfg.lr)
     raise ValueError(f"optim.name must be adam or sgd, got {cfg.name!r}")
@@ -199,7 +204,8 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
                     p.grad = grads[n]
                 if optim_cfg.clip > 0:
                     torch.nn.utils.clip_grad_norm_(params, optim_cfg.clip)
-                opt.step()
+                with torch_threads(1):      # elementwise: the same numbers, no thread wake-ups
+                    opt.step()
             h["loss"].append(loss)
             h["mse"].append(mse)
             if h["epoch_at_target"] is None and mse <= loop.target_mse:

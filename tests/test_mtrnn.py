@@ -1,6 +1,7 @@
 """MTRNN: the hand-written BPTT equals autograd; structure and masks; training reduces the
 loss; divergence is caught."""
 
+import numpy as np
 import pytest
 import torch
 
@@ -74,6 +75,36 @@ def test_float32_pass_matches_float64():
     for n, g in ref[2].items():
         torch.testing.assert_close(got[2][n].double(), g, rtol=1e-4,
                                    atol=1e-5 * float(g.abs().max()), msg=n)
+
+
+def test_lanes_give_the_one_lane_numbers():
+    """The rows stepped on 1, 2 or 3 threads at once (`mtrnn.bptt.lane_cuts`) give the same
+    gradients: bit for bit on OpenBLAS's SkylakeX kernels (the ones measured: the model does
+    not depend on the lanes), to float32 precision elsewhere. 19 rows: lanes of 8, 8 and 3."""
+    from threadpoolctl import threadpool_info
+
+    from mtrnn import bptt
+
+    m32 = MTRNN(small().cfg, 3).float()
+    B, T = 19, 10
+    q = codes(m32, B, T, seed=7).float()
+    mask = torch.ones_like(q)
+    mask[:, 0] = 0
+    actions = torch.arange(B) % 3
+    mode = torch.where(torch.arange(B) % 2 == 0, 1.0, -1.0)
+    w, d = bptt.net(m32, actions, mode), bptt.data(q, mask, actions)
+    assert bptt.lane_cuts(B, 3) == [0, 8, 16, 19]
+    exact = all(i.get("architecture") == "SkylakeX" for i in threadpool_info()
+                if i.get("internal_api") == "openblas")
+    one = bptt.run(w, d, 0.7, lanes=1)
+    for lanes in (2, 3):
+        got = bptt.run(w, d, 0.7, lanes=lanes)
+        assert got.sq_err == pytest.approx(one.sq_err, rel=1e-9)
+        for n, g in one.grads.items():
+            if exact:
+                assert np.array_equal(got.grads[n], g), n
+            else:
+                np.testing.assert_allclose(got.grads[n], g, rtol=1e-5, atol=1e-7, err_msg=n)
 
 
 def test_shards_add_up_to_the_batch_and_do_not_depend_on_processes():

@@ -1,0 +1,71 @@
+"""The threads the MTRNN's computations run on: cores, BLAS and torch thread limits, and the
+lanes that step a batch's rows in parallel (`mtrnn.bptt.run`).
+
+torch's OpenMP threads (libgomp) spin for milliseconds after each parallel op before they sleep,
+on the core a second lane needs, so `mtrnn` sets `GOMP_SPINCOUNT=3000` (a short spin)
+before torch loads, unless the environment sets it; it has no effect if torch was imported
+first. Measured on the 2-core VM, two runs each (training epochs, ms, best of 2 x 120; and an
+autograd epoch, which runs many small parallel ops back to back): libgomp's default spin
+25.5-27.9 and 206-239 ms; 3000 17.3-18.0 and 221-224; `OMP_WAIT_POLICY=PASSIVE` 17.7-18.4 but
+295-457. The optimizer step runs on one torch thread (`torch_threads`; elementwise, so the
+same numbers), which keeps it from waking the other.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
+
+import torch
+from threadpoolctl import ThreadpoolController
+
+_BLAS: list[ThreadpoolController] = []
+_POOL: list[ThreadPoolExecutor] = []
+
+
+def cores() -> int:
+    """The cores this process may run on."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+@contextmanager
+def blas_one_thread():
+    """numpy's (and numba's) BLAS held to one thread per call."""
+    # one controller per process: finding the BLAS libraries again costs ~1.5 ms an epoch
+    if not _BLAS:
+        _BLAS.append(ThreadpoolController())
+    with _BLAS[0].limit(limits=1, user_api="blas"):
+        yield
+
+
+@contextmanager
+def torch_threads(n: int):
+    """torch on n threads inside the block."""
+    before = torch.get_num_threads()
+    torch.set_num_threads(n)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
+def in_lanes(fn, ranges: list[tuple]) -> list:
+    """[fn(*r) for r in ranges], the first in this thread and the rest on pool threads at once
+    (fn must release the GIL to gain: the numba kernels are `nogil`)."""
+    if len(ranges) == 1:
+        return [fn(*ranges[0])]
+    if not _POOL or _POOL[0]._max_workers < len(ranges) - 1:
+        if _POOL:
+            _POOL.pop().shutdown()
+        _POOL.append(ThreadPoolExecutor(len(ranges) - 1, thread_name_prefix="mtrnn-lane"))
+    futures = [_POOL[0].submit(fn, *r) for r in ranges[1:]]
+    first = fn(*ranges[0])
+    return [first] + [f.result() for f in futures]
+
+
+def _forget_pool() -> None:
+    _POOL.clear()       # a forked child has none of the parent's threads
+
+
+os.register_at_fork(after_in_child=_forget_pool)
