@@ -24,7 +24,7 @@ from mtrnn.execute import (
     decode_problems,
     feedback_problems,
     format_table,
-    success_table,
+    start_success_table,
 )
 from mtrnn.model import MTRNNConfig
 from mtrnn.trainer import (
@@ -211,6 +211,23 @@ def _tpm_data(demos) -> dict:
 
 
 def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) -> dict:
+    """The trained model's figures and checks; the executed trials run in forked workers
+    meanwhile (`start_success_table`: the same table, ~3 s sooner on two cores)."""
+    from contextlib import nullcontext
+
+    pending = (start_success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise,
+                                   feedback=tuple(ev.feedback), lead=ev.lead, decode=ev.decode)
+               if ev.execute else nullcontext())
+    with pending:
+        out = _inspect(brain, demos, ev, writer, run_dir, log)
+        if ev.execute:
+            table = pending.result()
+            out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}
+            log("executed in the simulator (seeded noise):\n" + format_table(table))
+    return out
+
+
+def _inspect(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log) -> dict:
     from mtrnn.figures import log_figure, retina_strip, time_courses
     from mtrnn.ismap import figure, is_map
 
@@ -241,11 +258,6 @@ def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) ->
                               "truth": r["truth"], "wall_s": r["wall_s"]}
         log(f"recognition by IS inference: {100 * r['accuracy']:.0f}% of {len(others)} "
             f"demonstrator sequences ({r['wall_s']:.1f} s)")
-    if ev.execute:
-        table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise,
-                              feedback=tuple(ev.feedback), lead=ev.lead, decode=ev.decode)
-        out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}
-        log("executed in the simulator (seeded noise):\n" + format_table(table))
     return out
 
 
