@@ -116,10 +116,9 @@ def main() -> None:
             print(f"hand-written BPTT, open_ratio {r:.1f}: {ms:7.1f} ms/epoch  "
                   f"({base / ms:.1f}x autograd; target <= 15 ms)")
     r = LoopConfig().open_ratio
-    d = bptt.data(q, mask, batch.actions)
+    d = bptt.data(q, mask, batch.actions, mode)
     for lanes in (torch.get_num_threads(), 1):
-        ms = per_epoch(lambda lanes=lanes: bptt.run(bptt.net(m, batch.actions, mode), d, r,
-                                                    lanes=lanes), 20)
+        ms = per_epoch(lambda lanes=lanes: bptt.run(bptt.net(m), d, r, lanes=lanes), 20)
         print(f"  the pass alone, open_ratio {r:.1f}, {lanes} lane(s): {ms:7.1f} ms/epoch")
     shards = 2
     with ShardedBPTT(m, q, mask, batch.actions, mode, shards) as sharded:

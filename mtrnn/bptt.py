@@ -58,23 +58,30 @@ class Net:
     W_out: np.ndarray     # (N, k) backward
     W_oo: np.ndarray | None
     b_o: np.ndarray
-    u0: np.ndarray        # (B, C) initial potentials of the batch's rows (IS, mode)
+    IS: np.ndarray        # (actions, n_is) the learned initial states
+    mode_potential: float
     starts: np.ndarray    # softmax groups' first columns
     sizes: np.ndarray
     masks: dict[str, np.ndarray]
     is_idx: slice
     mode_idx: slice
-    n_actions: int
+
+    def u0(self, d: Data) -> np.ndarray:
+        """u_c(0) of d's rows, as `MTRNN.initial_potential`: the row's IS, mode x potential."""
+        u = np.zeros((d.q.shape[1], self.lam_c.shape[0]), d.q.dtype)
+        u[:, self.is_idx] = self.IS[d.actions]
+        u[:, self.mode_idx] = (d.mode * self.mode_potential)[:, None]
+        return u
 
 
-def net(model, actions: torch.Tensor, mode: torch.Tensor) -> Net:
-    """`Net` for `model` (an `mtrnn.model.MTRNN`) and the rows' action indices and modes."""
+def net(model) -> Net:
+    """`Net` for `model` (an `mtrnn.model.MTRNN`), shared by every shard of an epoch."""
     with torch.no_grad():
         W_in, W_cc, W_out, W_oo = (w.numpy() for w in model.masked_weights())
         lam_c = (1 - 1 / model.tau_c).numpy().copy()
         kap_c = (1 / model.tau_c).numpy().copy()
         lam_c[model.mode_idx], kap_c[model.mode_idx] = 1.0, 0.0
-        u0 = model.initial_potential(model.IS[actions], mode.to(model.IS)).numpy()
+        IS = model.IS.numpy().copy()
         b_c, b_o = model.b_c.numpy(), model.b_o.numpy().copy()
         masks = {n: b.numpy() for n, b in (("W_in", model.m_in), ("W_cc", model.m_cc),
                                            ("W_out", model.m_out), ("W_oo", model.m_oo))}
@@ -85,9 +92,10 @@ def net(model, actions: torch.Tensor, mode: torch.Tensor) -> Net:
                kap_o=1 / model.cfg.tau_io, WkT_cc=c(Wk_cc.T), WkT_in=c(Wk_in[:k].T),
                Wk_cc=c(Wk_cc), Wk_in=c(Wk_in[:k]), bk_c=kap_c * b_c, WT_out=c(W_out[:, :k].T),
                W_out=c(W_out[:, :k]), W_oo=c(W_oo) if bool(model.m_oo.any()) else None,
-               b_o=b_o, u0=u0, starts=np.array([a for a, _ in model.bounds]),
+               b_o=b_o, IS=IS, mode_potential=model.cfg.mode_potential,
+               starts=np.array([a for a, _ in model.bounds]),
                sizes=np.array([b - a for a, b in model.bounds]), masks=masks,
-               is_idx=model.is_idx, mode_idx=model.mode_idx, n_actions=model.IS.shape[0])
+               is_idx=model.is_idx, mode_idx=model.mode_idx)
 
 
 @dataclass
@@ -100,18 +108,21 @@ class Data:
     kl_const: float         # sum of mask q log q over t >= 1 (the entropy part of Eq 6)
     n_targets: float        # number of unmasked units x steps
     actions: np.ndarray
+    mode: np.ndarray        # (B,) +1 self, -1 demonstrator
     # `run`'s state arrays, kept from epoch to epoch: fresh ones cost page faults every epoch,
     # which two lanes take in turn
     work: dict = field(default_factory=dict, repr=False)
 
 
-def data(q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor) -> Data:
+def data(q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor, mode: torch.Tensor,
+         ) -> Data:
     qT = np.ascontiguousarray(q.detach().numpy().transpose(1, 0, 2))
     mT = np.ascontiguousarray(mask.detach().numpy().transpose(1, 0, 2))
     mq = mT * qT
     # step 0 is the given input, not a prediction: no loss term
     return Data(q=qT, mask=mT, mq=mq, kl_const=float((mq[1:] * np.log(qT[1:] + EPS)).sum()),
-                n_targets=float(mT.sum()), actions=actions.numpy())
+                n_targets=float(mT.sum()), actions=actions.numpy(),
+                mode=mode.detach().numpy().astype(qT.dtype))
 
 
 @dataclass
@@ -131,7 +142,8 @@ def run(w: Net, d: Data, open_ratio: float, lanes: int | None = None) -> Result:
     count; rows are independent until the weight gradients)."""
     qT = d.q
     T, B, N = qT.shape
-    C, k = w.u0.shape[1], w.k
+    C, k = w.lam_c.shape[0], w.k
+    u0 = w.u0(d)
     dt = qT.dtype
     s = dt.type
     if d.work.get("shape") != (C, k):
@@ -144,7 +156,7 @@ def run(w: Net, d: Data, open_ratio: float, lanes: int | None = None) -> Result:
     r = s(open_ratio)
 
     def rows(b0: int, b1: int) -> tuple[float, float]:
-        ll = kernels.forward(qT, d.mq, w.u0, w.WkT_cc, w.WkT_in, w.WT_out, W_ooT, has_oo, w.lam_c,
+        ll = kernels.forward(qT, d.mq, u0, w.WkT_cc, w.WkT_in, w.WT_out, W_ooT, has_oo, w.lam_c,
                              w.bk_c, w.b_o, s(w.lam_o), s(w.kap_o), w.starts, ends, r,
                              u_c, y_c, y_k, y_o, x, b0, b1)
         sq = kernels.backward(qT, d.mask, y_c, y_o, w.Wk_cc, w.W_out, w.Wk_in, W_oo, has_oo,
@@ -178,7 +190,7 @@ def _grads(w: Net, d: Data, x, y_c, y_k, g_c, g_o) -> dict[str, np.ndarray]:
     g_out = np.zeros((N, C), x.dtype)
     g_out[:, :k] = (to.T @ torch.from_numpy(y_k[:-1].reshape(-1, k))).numpy()
     g_cc = (tc.T @ torch.from_numpy(y_c[:-1].reshape(-1, C))).numpy()
-    g_is = np.zeros((w.n_actions, w.is_idx.stop - w.is_idx.start), x.dtype)
+    g_is = np.zeros_like(w.IS)
     np.add.at(g_is, d.actions, g_c[0][:, w.is_idx])
     return {
         "W_in": g_in * w.masks["W_in"],

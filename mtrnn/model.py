@@ -223,8 +223,8 @@ class MTRNN(torch.nn.Module):
         group of demonstrator sequences, for step 0 and for padding). Returns (loss per
         sequence, MSE per unmasked unit and step, grads by parameter name).
         """
-        return _bptt.combine([_bptt.run(_bptt.net(self, actions, mode),
-                                        _bptt.data(q, mask, actions), open_ratio)])
+        return _bptt.combine([_bptt.run(_bptt.net(self), _bptt.data(q, mask, actions, mode),
+                                        open_ratio)])
 
     def _io_ctx(self) -> int:
         """k such that exactly the first k context units connect with the IO layer (in either

@@ -38,9 +38,7 @@ class ShardedBPTT:
         self.model = model
         B = q.shape[0]
         self.rows = [torch.as_tensor(i) for i in np.array_split(np.arange(B), min(shards, B))]
-        self.data = [bptt.data(q[i], mask[i], actions[i]) for i in self.rows]
-        self.actions = [actions[i] for i in self.rows]
-        self.mode = [mode[i] for i in self.rows]
+        self.data = [bptt.data(q[i], mask[i], actions[i], mode[i]) for i in self.rows]
         n = len(self.rows)
         procs = min(n, processes or cores() or 1)
         if "fork" not in mp.get_all_start_methods():
@@ -74,7 +72,8 @@ class ShardedBPTT:
                 torch.cat([p.reshape(-1) for p in self.model.parameters()], out=self.params)
             for c in self.conns:
                 c.send(float(open_ratio))
-        results = {j: self._run(self.model, j, open_ratio) for j in self.mine}
+        w = bptt.net(self.model)
+        results = {j: bptt.run(w, self.data[j], open_ratio) for j in self.mine}
         for c in self.conns:
             msg = c.recv()
             if msg != "ok":
@@ -83,9 +82,6 @@ class ShardedBPTT:
             if j not in results:
                 results[j] = self._unpack(j)
         return bptt.combine([results[j] for j in range(len(self.rows))])
-
-    def _run(self, model, j: int, open_ratio: float) -> bptt.Result:
-        return bptt.run(bptt.net(model, self.actions[j], self.mode[j]), self.data[j], open_ratio)
 
     def _unpack(self, j: int) -> bptt.Result:
         row = self.out[j].numpy()
@@ -130,8 +126,9 @@ class ShardedBPTT:
                 with torch.no_grad():
                     for p, v in zip(self.model.parameters(), views, strict=True):
                         p.copy_(v)
+                w = bptt.net(self.model)
                 for j in shards:
-                    r = self._run(self.model, j, open_ratio)
+                    r = bptt.run(w, self.data[j], open_ratio)
                     row = self.out[j].numpy()
                     row[:4] = (r.kl, r.sq_err, r.n_targets, r.rows)
                     row[4:] = np.concatenate([r.grads[n].reshape(-1) for n in self.names])

@@ -92,7 +92,7 @@ def test_lanes_give_the_one_lane_numbers():
     mask[:, 0] = 0
     actions = torch.arange(B) % 3
     mode = torch.where(torch.arange(B) % 2 == 0, 1.0, -1.0)
-    w, d = bptt.net(m32, actions, mode), bptt.data(q, mask, actions)
+    w, d = bptt.net(m32), bptt.data(q, mask, actions, mode)
     assert bptt.lane_cuts(B, 3) == [0, 8, 16, 19]
     exact = all(i.get("architecture") == "SkylakeX" for i in threadpool_info()
                 if i.get("internal_api") == "openblas")
