@@ -73,7 +73,7 @@ class ShardedBPTT:
             for c in self.conns:
                 c.send(float(open_ratio))
         w = bptt.net(self.model)
-        results = {j: bptt.run(w, self.data[j], open_ratio) for j in self.mine}
+        results = {j: self._run(w, j, open_ratio) for j in self.mine}
         for c in self.conns:
             msg = c.recv()
             if msg != "ok":
@@ -82,6 +82,9 @@ class ShardedBPTT:
             if j not in results:
                 results[j] = self._unpack(j)
         return bptt.combine([results[j] for j in range(len(self.rows))])
+
+    def _run(self, w: bptt.Net, j: int, open_ratio: float) -> bptt.Result:
+        return bptt.run(w, self.data[j], open_ratio)
 
     def _unpack(self, j: int) -> bptt.Result:
         row = self.out[j].numpy()
@@ -128,7 +131,7 @@ class ShardedBPTT:
                         p.copy_(v)
                 w = bptt.net(self.model)
                 for j in shards:
-                    r = bptt.run(w, self.data[j], open_ratio)
+                    r = self._run(w, j, open_ratio)
                     row = self.out[j].numpy()
                     row[:4] = (r.kl, r.sq_err, r.n_targets, r.rows)
                     row[4:] = np.concatenate([r.grads[n].reshape(-1) for n in self.names])

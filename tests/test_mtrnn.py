@@ -141,10 +141,10 @@ def test_a_failing_shard_worker_is_one_clear_error():
     from mtrnn.shards import ShardedBPTT
 
     class Faulty(ShardedBPTT):            # fault injection: the forked worker's shard raises
-        def _run(self, model, j, open_ratio):
+        def _run(self, w, j, open_ratio):
             if j == 1:
                 raise FloatingPointError("shard 1 went wrong")
-            return super()._run(model, j, open_ratio)
+            return super()._run(w, j, open_ratio)
 
     m = small()
     q = codes(m, 4, 6)
