@@ -10,16 +10,21 @@ points outputs/latest at it.
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
-import hydra
-from hydra.core.config_store import ConfigStore
-from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig, OmegaConf
+# Before torch loads: its idle OpenMP thread would spin ~8 ms after each parallel op on the
+# core the training pass's second lane needs; a short spin instead (mtrnn/threads.py).
+os.environ.setdefault("GOMP_SPINCOUNT", "3000")
 
-from conf_choice import check_overrides
-from mtrnn.app import TrainApp, run
+import hydra  # noqa: E402
+from hydra.core.config_store import ConfigStore  # noqa: E402
+from hydra.core.hydra_config import HydraConfig  # noqa: E402
+from omegaconf import DictConfig, OmegaConf  # noqa: E402
+
+from conf_choice import check_overrides  # noqa: E402
+from mtrnn.app import TrainApp, run  # noqa: E402
 
 ConfigStore.instance().store(name="train_schema", node=TrainApp)
 

@@ -24,9 +24,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+os.environ.setdefault("GOMP_SPINCOUNT", "3000")   # as train.py, before torch loads
 
-# first: mtrnn sets torch's OpenMP wait policy before torch loads (mtrnn.threads)
-import mtrnn  # noqa: E402,F401  # isort: skip
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 

@@ -1,12 +1,6 @@
 """MTRNN of Arie et al. (2011): model, training, execution, initial-state maps."""
 
-import os
-
-# torch's OpenMP threads would spin for milliseconds after every parallel op, on the core the
-# training pass's second lane needs; a short spin (mtrnn.threads). Read when torch loads.
-os.environ.setdefault("GOMP_SPINCOUNT", "3000")
-
-import torch  # noqa: E402
+import torch
 
 # Softmax codes hold values far below 1e-38 whose products are denormal floats, which the CPU
 # multiplies tens of times slower (measured: one planner loss 45 -> 7 ms, a 32-start plan

@@ -24,9 +24,10 @@ from mtrnn.execute import (
     decode_problems,
     feedback_problems,
     format_table,
-    start_success_table,
+    success_table,
 )
 from mtrnn.model import MTRNNConfig
+from mtrnn.threads import torch_threads
 from mtrnn.trainer import (
     LoopConfig,
     OptimConfig,
@@ -211,19 +212,17 @@ def _tpm_data(demos) -> dict:
 
 
 def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) -> dict:
-    """The trained model's figures and checks; the executed trials run in forked workers
-    meanwhile (`start_success_table`: the same table, ~3 s sooner on two cores)."""
-    from contextlib import nullcontext
-
-    pending = (start_success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise,
-                                   feedback=tuple(ev.feedback), lead=ev.lead, decode=ev.decode)
-               if ev.execute else nullcontext())
-    with pending:
+    """The trained model's figures and checks, then its executed trials (`success_table`).
+    The checks run on one torch thread: small ops that gain nothing from two (measured on two
+    models: the same IS map, imagery and recognition in 5.7 and 7.4 s against 7.5 and 9.6 s
+    on two threads). Running them beside the trials' workers was slower on two cores."""
+    with torch_threads(1):
         out = _inspect(brain, demos, ev, writer, run_dir, log)
-        if ev.execute:
-            table = pending.result()
-            out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}
-            log("executed in the simulator (seeded noise):\n" + format_table(table))
+    if ev.execute:
+        table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise,
+                              feedback=tuple(ev.feedback), lead=ev.lead, decode=ev.decode)
+        out["execution"] = {a: {"ok": r["ok"], "runs": r["runs"]} for a, r in table.items()}
+        log("executed in the simulator (seeded noise):\n" + format_table(table))
     return out
 
 

@@ -22,7 +22,7 @@ import numpy as np
 import torch
 
 from mtrnn import kernels
-from mtrnn.threads import blas_one_thread, in_lanes
+from mtrnn.threads import blas_one_thread, in_lanes, torch_threads
 
 EPS = 1e-12
 #: Lanes are cut at multiples of this many rows: OpenBLAS's float32 kernels on the machines
@@ -75,8 +75,10 @@ class Net:
 
 
 def net(model) -> Net:
-    """`Net` for `model` (an `mtrnn.model.MTRNN`), shared by every shard of an epoch."""
-    with torch.no_grad():
+    """`Net` for `model` (an `mtrnn.model.MTRNN`), shared by every shard of an epoch. Its
+    torch ops (elementwise) run on one thread: the same numbers, and torch's other thread
+    stays asleep for the lanes that follow (`mtrnn.threads`)."""
+    with torch.no_grad(), torch_threads(1):
         W_in, W_cc, W_out, W_oo = (w.numpy() for w in model.masked_weights())
         lam_c = (1 - 1 / model.tau_c).numpy().copy()
         kap_c = (1 / model.tau_c).numpy().copy()

@@ -173,7 +173,8 @@ def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, see
 
 
 def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
-                  noise: float = 0.005, seed: int = 0, feedback=FEEDBACK,
+                  noise: float = 0.01, seed: int = 0,
+                  feedback: tuple[float, float, float] = FEEDBACK,
                   lead: float = LEAD, workers: int | None = None, decode: str = DECODE,
                   ) -> dict[str, dict]:
     """Execute each learned action at each offset, `trials` times with seeded sensor and
@@ -182,59 +183,24 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
     Every run resets the world with its own seed, so the runs are independent and are shared
     out over `workers` forked processes (default: one per available core; 1 runs them here),
     and `execute` runs on one torch thread: the table is the same whatever the number of
-    workers or cores. `start_success_table` starts the same in the background."""
-    with start_success_table(brain, actions, offsets, trials, noise, seed, feedback, lead,
-                             workers, decode) as pending:
-        return pending.result()
-
-
-def start_success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2),
-                        trials: int = 3, noise: float = 0.005, seed: int = 0,
-                        feedback=FEEDBACK, lead: float = LEAD, workers: int | None = None,
-                        decode: str = DECODE) -> PendingTable:
-    """`success_table`'s runs started in forked workers now; `.result()` waits for the table.
-    Use it as a context manager so the workers end whatever happens in between."""
-    return PendingTable(brain, list(actions), tuple(offsets), trials,
-                        (brain, noise, seed, feedback, lead, decode), workers)
-
-
-class PendingTable:
-    def __init__(self, brain, actions, offsets, trials, args, workers):
-        self.actions = actions
-        self.jobs = [(a, off, k) for a in actions for off in offsets for k in range(trials)]
-        self.args, self.pool, self.labels = args, None, None
-        n = min(len(self.jobs), workers or cores() or 1)
-        if n > 1 and "fork" in mp.get_all_start_methods():
-            self.pool = mp.get_context("fork").Pool(n, _worker_init, args)
-            self.labels = self.pool.map_async(_worker_run, self.jobs)
-
-    def result(self) -> dict[str, dict]:
-        if self.pool is not None:
-            labels = self.labels.get()
-            self.close()
-        else:                                # no workers: the runs go here, one by one
-            try:
-                _worker_init(*self.args)
-                labels = [_worker_run(j) for j in self.jobs]
-            finally:
-                _WORKER.clear()
-        table = {}
-        for a in self.actions:
-            got = [lab for (b, _, _), lab in zip(self.jobs, labels, strict=True) if b == a]
-            table[a] = {"ok": sum(lab == a for lab in got), "runs": len(got), "labels": got}
-        return table
-
-    def close(self) -> None:
-        if self.pool is not None:
-            self.pool.terminate()
-            self.pool.join()
-            self.pool = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
+    workers or cores."""
+    jobs = [(a, off, k) for a in actions for off in offsets for k in range(trials)]
+    args = (brain, noise, seed, feedback, lead, decode)
+    n = min(len(jobs), workers or cores() or 1)
+    if n > 1 and "fork" in mp.get_all_start_methods():
+        with mp.get_context("fork").Pool(n, _worker_init, args) as pool:
+            labels = pool.map(_worker_run, jobs)
+    else:
+        try:
+            _worker_init(*args)
+            labels = [_worker_run(j) for j in jobs]
+        finally:
+            _WORKER.clear()
+    table = {}
+    for a in actions:
+        got = [lab for (b, _, _), lab in zip(jobs, labels, strict=True) if b == a]
+        table[a] = {"ok": sum(lab == a for lab in got), "runs": len(got), "labels": got}
+    return table
 
 
 _WORKER: dict = {}
