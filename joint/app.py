@@ -9,14 +9,13 @@ timeline.json, summary.json, space-time PNGs of the scenario's fields (like 000 
 
 from __future__ import annotations
 
-import json
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from dnf.config import load
 from joint.robot import RobotConfig
 from joint.scenario import ROOT, ScenarioConfig, run
+from runio.atomic import write_json
 
 
 @dataclass
@@ -29,13 +28,6 @@ class JointApp:
     seed: int = 0
     figures: bool = True
     tensorboard: bool = True
-
-
-def write_json(path: Path, data: dict) -> None:
-    """Atomic: a reader never sees half a file, an old file is replaced only when whole."""
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(data, indent=1))
-    os.replace(tmp, path)
 
 
 def table(timeline: dict) -> list[str]:

@@ -15,7 +15,7 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain, TPMConfig
-from mtrnn.checkpoint import CheckpointError, write_json
+from mtrnn.checkpoint import CheckpointError
 from mtrnn.data import MODALITIES, make_batch
 from mtrnn.execute import (
     DECODE,
@@ -39,6 +39,7 @@ from mtrnn.trainer import (
     train_loop,
 )
 from robots.demos import load_demos
+from runio.atomic import write_json
 
 
 @dataclass

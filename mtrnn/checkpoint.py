@@ -18,26 +18,13 @@ from pathlib import Path
 import torch
 from safetensors.torch import load_file, save_file
 
+from runio.atomic import write_json
+
 FORMAT = "mtrnn-checkpoint/1"
 
 
 class CheckpointError(ValueError):
     pass
-
-
-def _atomic_write(path: Path, data: bytes) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
-def write_json(path: Path | str, data: dict) -> None:
-    """Write a JSON file (a run's summary.json) atomically: a reader or a rerun never meets
-    half a file, and the old one is replaced only once the new one is whole."""
-    _atomic_write(Path(path), (json.dumps(data, indent=1) + "\n").encode())
 
 
 def save(path: Path | str, tensors: dict[str, torch.Tensor], meta: dict) -> None:
@@ -49,7 +36,7 @@ def save(path: Path | str, tensors: dict[str, torch.Tensor], meta: dict) -> None
     digest = hashlib.sha256(tmp.read_bytes()).hexdigest()
     os.replace(tmp, st)
     meta = {"format": FORMAT, "safetensors": st.name, "sha256": digest, **meta}
-    _atomic_write(path.with_suffix(".json"), (json.dumps(meta, indent=1) + "\n").encode())
+    write_json(path.with_suffix(".json"), meta)
 
 
 def load(path: Path | str) -> tuple[dict[str, torch.Tensor], dict]:

@@ -16,12 +16,12 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain
-from mtrnn.checkpoint import write_json
 from mtrnn.execute import DECODE, FEEDBACK, LEAD, decode_problems, execute, feedback_problems
 from mtrnn.figures import log_figure
 from mtrnn.model import MTRNNConfig
 from mtrnn.planner import PlannerConfig, goal_distance, goal_of, grid_starts, search
 from robots.goal import GoalConfig, goal_observation, reached
+from runio.atomic import write_json
 
 
 @dataclass
