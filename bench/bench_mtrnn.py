@@ -5,12 +5,14 @@ reach the paper's MSE 0.000733; peak memory <= 2 GiB).
 
 Prints ms per epoch of the hand-written BPTT at the paper's sizes (IO 280, fast 100, slow 50,
 the 18 shipped training sequences) for teacher forcing (open_ratio 1) and the shipped default
-(open_ratio 0.7), in one process and split into two shards on two processes (`loop.shards`),
-beside autograd through the same forward as the baseline measured in this run, and the floor
-set by the matrix products alone: the six small products a step needs
-(forward and backward, the shapes `MTRNN.bptt` multiplies) plus the weight gradients, timed
-bare in the same run; then trains with the shipped defaults until MSE <= 0.000733 and prints
-the epochs and wall time it took, and the process's peak RSS.
+(open_ratio 0.7), in one process (rows in lanes on torch's thread count, as training runs,
+and in one lane) and split into two shards on two processes (`loop.shards`), beside autograd
+through the same forward as the baseline measured in this run, and one lane's floor set by
+the matrix products alone: the six small products a step needs (forward and backward, the
+shapes `MTRNN.bptt` multiplies) plus the weight gradients, timed bare in the same run; then
+trains with the shipped defaults until MSE <= 0.000733 and prints the epochs, the wall time
+it took and the ms per training epoch (with the clip and the optimizer step), and the
+process's peak RSS. Sets `GOMP_SPINCOUNT` as `train.py` does (mtrnn/threads.py).
 """
 
 from __future__ import annotations
