@@ -10,7 +10,7 @@ defaults:
 
 name: train
 seed: 0
-threads: 2     # torch threads, fixed: the float sums and so the model depend on it
+threads: 2     # torch threads and the BPTT pass's lanes, fixed: the float sums and so the model depend on it
 resume: false
 
 loop:
