@@ -56,12 +56,14 @@ class Net:
     bk_c: np.ndarray
     WT_out: np.ndarray    # (k, N): a_o = y_c[:, :k] @ WT_out + b_o
     W_out: np.ndarray     # (N, k) backward
-    W_oo: np.ndarray | None
+    has_oo: bool          # IO units feed IO units (W_oo's mask not all zero)
+    W_oo: np.ndarray      # (N, N) backward; a (1, 1) placeholder where not has_oo
+    W_ooT: np.ndarray     # forward
     b_o: np.ndarray
     IS: np.ndarray        # (actions, n_is) the learned initial states
     mode_potential: float
     starts: np.ndarray    # softmax groups' first columns
-    sizes: np.ndarray
+    ends: np.ndarray      # and their ends
     masks: dict[str, np.ndarray]
     is_idx: slice
     mode_idx: slice
@@ -90,13 +92,15 @@ def net(model) -> Net:
     k = model._io_ctx()
     Wk_cc, Wk_in = kap_c[:, None] * W_cc, kap_c[:, None] * W_in
     c = np.ascontiguousarray
+    has_oo = bool(model.m_oo.any())
+    W_oo = c(W_oo) if has_oo else np.zeros((1, 1), W_oo.dtype)
     return Net(k=k, lam_c=lam_c, kap_c=kap_c, lam_o=1 - 1 / model.cfg.tau_io,
                kap_o=1 / model.cfg.tau_io, WkT_cc=c(Wk_cc.T), WkT_in=c(Wk_in[:k].T),
                Wk_cc=c(Wk_cc), Wk_in=c(Wk_in[:k]), bk_c=kap_c * b_c, WT_out=c(W_out[:, :k].T),
-               W_out=c(W_out[:, :k]), W_oo=c(W_oo) if bool(model.m_oo.any()) else None,
+               W_out=c(W_out[:, :k]), has_oo=has_oo, W_oo=W_oo, W_ooT=c(W_oo.T),
                b_o=b_o, IS=IS, mode_potential=model.cfg.mode_potential,
                starts=np.array([a for a, _ in model.bounds]),
-               sizes=np.array([b - a for a, b in model.bounds]), masks=masks,
+               ends=np.array([b for _, b in model.bounds]), masks=masks,
                is_idx=model.is_idx, mode_idx=model.mode_idx)
 
 
@@ -151,18 +155,14 @@ def run(w: Net, d: Data, open_ratio: float, lanes: int | None = None) -> Result:
     if d.work.get("shape") != (C, k):
         d.work.update(shape=(C, k), arrays=[np.empty((T, B, n), dt) for n in (C, C, k, N, N, C, N)])
     u_c, y_c, y_k, y_o, x, g_c, g_o = d.work["arrays"]
-    has_oo = w.W_oo is not None
-    W_oo = w.W_oo if has_oo else np.zeros((1, 1), dt)
-    W_ooT = np.ascontiguousarray(W_oo.T)
-    ends = w.starts + w.sizes
     r = s(open_ratio)
 
     def rows(b0: int, b1: int) -> tuple[float, float]:
-        ll = kernels.forward(qT, d.mq, u0, w.WkT_cc, w.WkT_in, w.WT_out, W_ooT, has_oo, w.lam_c,
-                             w.bk_c, w.b_o, s(w.lam_o), s(w.kap_o), w.starts, ends, r,
+        ll = kernels.forward(qT, d.mq, u0, w.WkT_cc, w.WkT_in, w.WT_out, w.W_ooT, w.has_oo, w.lam_c,
+                             w.bk_c, w.b_o, s(w.lam_o), s(w.kap_o), w.starts, w.ends, r,
                              u_c, y_c, y_k, y_o, x, b0, b1)
-        sq = kernels.backward(qT, d.mask, y_c, y_o, w.Wk_cc, w.W_out, w.Wk_in, W_oo, has_oo,
-                              w.lam_c, s(w.lam_o), s(w.kap_o), w.starts, ends, r, g_c, g_o,
+        sq = kernels.backward(qT, d.mask, y_c, y_o, w.Wk_cc, w.W_out, w.Wk_in, w.W_oo, w.has_oo,
+                              w.lam_c, s(w.lam_o), s(w.kap_o), w.starts, w.ends, r, g_c, g_o,
                               b0, b1)
         return ll, sq
 
@@ -199,7 +199,7 @@ def _grads(w: Net, d: Data, x, y_c, y_k, g_c, g_o) -> dict[str, np.ndarray]:
         "W_cc": g_cc * w.masks["W_cc"],
         "b_c": da_c.sum(0),
         "W_out": g_out * w.masks["W_out"],
-        "W_oo": ((to.T @ x_prev).numpy() * w.masks["W_oo"] if w.W_oo is not None
+        "W_oo": ((to.T @ x_prev).numpy() * w.masks["W_oo"] if w.has_oo
                  else np.zeros((N, N), x.dtype)),
         "b_o": da_o.sum(0),
         "IS": g_is,
