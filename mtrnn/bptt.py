@@ -87,8 +87,7 @@ def net(model) -> Net:
         lam_c[model.mode_idx], kap_c[model.mode_idx] = 1.0, 0.0
         IS = model.IS.numpy().copy()
         b_c, b_o = model.b_c.numpy(), model.b_o.numpy().copy()
-        masks = {n: b.numpy() for n, b in (("W_in", model.m_in), ("W_cc", model.m_cc),
-                                           ("W_out", model.m_out), ("W_oo", model.m_oo))}
+        masks = {n: b.numpy() for n, b in model.weight_masks().items()}
     k = model._io_ctx()
     Wk_cc, Wk_in = kap_c[:, None] * W_cc, kap_c[:, None] * W_in
     c = np.ascontiguousarray

@@ -156,6 +156,10 @@ class MTRNN(torch.nn.Module):
         u[:, self.mode_idx] = (mode.to(u)[:, None] * self.cfg.mode_potential)
         return u
 
+    def weight_masks(self) -> dict[str, torch.Tensor]:
+        """The connectivity mask of each weight matrix, by parameter name."""
+        return {"W_in": self.m_in, "W_cc": self.m_cc, "W_out": self.m_out, "W_oo": self.m_oo}
+
     def masked_weights(self):
         return (self.W_in * self.m_in, self.W_cc * self.m_cc, self.W_out * self.m_out,
                 self.W_oo * self.m_oo)

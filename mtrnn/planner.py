@@ -30,6 +30,7 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain
+from mtrnn.optimizers import SGD, Adam
 
 MODALITIES = ("P", "Vd", "Vv")
 
@@ -171,8 +172,7 @@ def search(brain: Brain, goal: dict[str, torch.Tensor], cfg: PlannerConfig,
     steps = cfg.steps or max(brain.lengths.values())
     mode = torch.ones(B, dtype=dt)
     x0 = brain.x0.to(dt).expand(B, -1)
-    opt = (torch.optim.Adam([z], lr=cfg.lr) if cfg.optim == "adam"
-           else torch.optim.SGD([z], lr=cfg.lr))
+    opt = Adam([z], lr=cfg.lr) if cfg.optim == "adam" else SGD([z], lr=cfg.lr)
     history = []
     for k in range(cfg.iterations):
         temp = cfg.softmin * max(0.0, 1 - k / (0.75 * cfg.iterations))

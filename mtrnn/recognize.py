@@ -20,6 +20,7 @@ import torch
 
 from mtrnn.brain import Brain
 from mtrnn.data import make_batch
+from mtrnn.optimizers import Adam
 from mtrnn.planner import logit, random_starts
 from mtrnn.shards import ShardedBPTT
 from robots.demos import Demo
@@ -48,7 +49,7 @@ def recognize(brain: Brain, demos: list[Demo], cfg: RecognizeConfig | None = Non
     q = batch.q.to(dt).repeat_interleave(S, 0)
     mask = batch.mask.to(dt).repeat_interleave(S, 0)
     mode = batch.mode.to(dt).repeat_interleave(S, 0)
-    opt = torch.optim.Adam([model.IS], lr=cfg.lr)
+    opt = Adam([model.IS], lr=cfg.lr)
     with ShardedBPTT(model, q, mask, rows, mode, shards=1) as bptt:   # laid out once
         for _ in range(cfg.iterations):
             _, _, grads = bptt(1.0)

@@ -26,6 +26,7 @@ from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
 from mtrnn.data import MODALITIES, Batch, make_batch
 from mtrnn.layout import action_distances, corner_layout
 from mtrnn.model import MTRNN, MTRNNConfig
+from mtrnn.optimizers import SGD, Adam, clip_grad_norm_
 from mtrnn.shards import ShardedBPTT
 from mtrnn.threads import torch_threads
 from robots.demos import Demo
@@ -133,23 +134,21 @@ def optim_params(model: MTRNN) -> list[tuple[str, torch.nn.Parameter]]:
 
 
 def make_optimizer(named: list[tuple[str, torch.nn.Parameter]], cfg: OptimConfig,
-                   ) -> torch.optim.Optimizer:
+                   ) -> Adam | SGD:
     groups = [{"params": [p for n, p in named if n != "IS"]},
               {"params": [p for n, p in named if n == "IS"], "lr": cfg.lr * cfg.is_lr_scale}]
     if cfg.name == "adam":
-        return torch.optim.Adam(groups, lr=cfg.lr, betas=tuple(cfg.betas),
-                                # the same numbers as the per-tensor loop, fewer calls
-                                foreach=True)
+        return Adam(groups, lr=cfg.lr, betas=tuple(cfg.betas))
     if cfg.name == "sgd":
-        return torch.optim.SGD(groups, lr=cfg.lr)
+        return SGD(groups, lr=cfg.lr)
     raise ValueError(f"optim.name must be adam or sgd, got {cfg.name!r}")
 
 
-def _opt_params(opt: torch.optim.Optimizer) -> list:
+def _opt_params(opt: Adam | SGD) -> list:
     return [p for g in opt.param_groups for p in g["params"]]
 
 
-def optimizer_tensors(opt: torch.optim.Optimizer, names: list[str]) -> dict[str, torch.Tensor]:
+def optimizer_tensors(opt: Adam | SGD, names: list[str]) -> dict[str, torch.Tensor]:
     out = {}
     for name, p in zip(names, _opt_params(opt), strict=True):
         for k, v in opt.state.get(p, {}).items():
@@ -158,7 +157,7 @@ def optimizer_tensors(opt: torch.optim.Optimizer, names: list[str]) -> dict[str,
     return out
 
 
-def restore_optimizer(opt: torch.optim.Optimizer, names: list[str], tensors: dict) -> None:
+def restore_optimizer(opt: Adam | SGD, names: list[str], tensors: dict) -> None:
     for name, p in zip(names, _opt_params(opt), strict=True):
         state = {k.split(".")[-1]: v.clone() for k, v in tensors.items()
                  if k.startswith(f"optim.{name}.")}
@@ -170,7 +169,7 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
                start_epoch: int = 0, opt_tensors: dict | None = None,
                history: dict | None = None,
                on_log: Callable[[int, dict], None] | None = None,
-               on_checkpoint: Callable[[int, torch.optim.Optimizer, dict], None] | None = None,
+               on_checkpoint: Callable[[int, Adam | SGD, dict], None] | None = None,
                ) -> dict:
     """Run epochs start_epoch .. loop.epochs-1. Returns the history dict (loss, mse per epoch,
     first epoch at target MSE, wall time)."""
@@ -178,6 +177,9 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
     named = optim_params(model)
     names = [n for n, _ in named]
     params = [p for _, p in named]
+    # a weight whose connectivity mask is all zero (W_oo in the paper's model) has a zero
+    # gradient: None says so, and spares its optimizer arithmetic (mtrnn.optimizers)
+    dead = {n for n, m in model.weight_masks().items() if not m.any()}
     opt = make_optimizer(named, optim_cfg)
     if opt_tensors:
         restore_optimizer(opt, names, opt_tensors)
@@ -201,9 +203,9 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
             done = loop.stop_at_target and mse <= loop.target_mse
             if not done:
                 for p, n in zip(params, names, strict=True):
-                    p.grad = grads[n]
+                    p.grad = None if n in dead else grads[n]
                 if optim_cfg.clip > 0:
-                    torch.nn.utils.clip_grad_norm_(params, optim_cfg.clip)
+                    clip_grad_norm_(params, optim_cfg.clip)
                 with torch_threads(1):      # elementwise: the same numbers, no thread wake-ups
                     opt.step()
             h["loss"].append(loss)
