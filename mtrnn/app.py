@@ -21,6 +21,7 @@ from mtrnn.execute import (
     DECODE,
     FEEDBACK,
     LEAD,
+    NOISE,
     decode_problems,
     feedback_problems,
     format_table,
@@ -57,7 +58,7 @@ class EvalConfig:
     execute: bool = True
     offsets: list[float] = field(default_factory=lambda: [-2.0, -1.0, 0.0, 1.0, 2.0])
     trials: int = 3
-    noise: float = 0.005
+    noise: float = NOISE     # sensor and actuator noise of the trials (mtrnn.execute)
     recognize: bool = True   # IS inference on the demonstrator's sequences of learned actions
     lead: float = LEAD       # servo-lag lead of executed arm targets (mtrnn.execute; 0: none)
     # share of the real P, Vd, Vv codes in the input while acting (mtrnn.execute.FEEDBACK)

@@ -47,6 +47,8 @@ FEEDBACK = (0.3, 0.5, 0.2)
 #: 45 / 42 / 40 / 43.
 DECODE = "inverse"
 DECODES = ("inverse", "mean")
+#: Sensor and actuator noise (std of the scaled readings and targets) of the executed trials.
+NOISE = 0.005
 
 
 def decode_problems(name: str, decode) -> list[str]:
@@ -173,7 +175,7 @@ def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, see
 
 
 def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
-                  noise: float = 0.01, seed: int = 0,
+                  noise: float = NOISE, seed: int = 0,
                   feedback: tuple[float, float, float] = FEEDBACK,
                   lead: float = LEAD, workers: int | None = None, decode: str = DECODE,
                   ) -> dict[str, dict]:
@@ -240,7 +242,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--actions", nargs="*", help="default: every learned action")
     ap.add_argument("--offsets", nargs="*", type=float, default=[-2, -1, 0, 1, 2])
     ap.add_argument("--trials", type=int, default=3)
-    ap.add_argument("--noise", type=float, default=0.005)
+    ap.add_argument("--noise", type=float, default=NOISE)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--lead", type=float, default=LEAD,
                     help="servo-lag lead on the arm target (0: P_hat as is, the paper's rule)")
