@@ -12,6 +12,7 @@ outputs/<date>/<time>_joint_<scenario>/ (timeline.json, summary.json, PNG, tb/).
 
 from __future__ import annotations
 
+import logging
 import sys
 from pathlib import Path
 
@@ -30,7 +31,7 @@ ConfigStore.instance().store(name="joint_schema", node=JointApp)
 def main(cfg: DictConfig) -> None:
     app: JointApp = OmegaConf.to_object(cfg)
     try:
-        run_app(app, Path(HydraConfig.get().runtime.output_dir))
+        run_app(app, Path(HydraConfig.get().runtime.output_dir), log=logging.getLogger("run").info)
     except (ValueError, KeyError) as e:   # scenario, architecture or config problems
         print(f"joint.py: error: {e}", file=sys.stderr)
         sys.exit(2)

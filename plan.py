@@ -10,6 +10,7 @@ Goals are conf/goal/*.yaml. Writes outputs/<date>/<time>_plan_<goal>/ (summary.j
 
 from __future__ import annotations
 
+import logging
 import sys
 from pathlib import Path
 
@@ -28,7 +29,7 @@ ConfigStore.instance().store(name="plan_schema", node=PlanApp)
 def main(cfg: DictConfig) -> None:
     app: PlanApp = OmegaConf.to_object(cfg)
     try:
-        run(app, Path(HydraConfig.get().runtime.output_dir))
+        run(app, Path(HydraConfig.get().runtime.output_dir), log=logging.getLogger("run").info)
     except (ValueError, RuntimeError, KeyError) as e:  # goal, checkpoint or config problems
         print(f"plan.py: error: {e}", file=sys.stderr)
         sys.exit(2)

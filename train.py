@@ -10,6 +10,7 @@ points outputs/latest at it.
 
 from __future__ import annotations
 
+import logging
 import os
 import sys
 from pathlib import Path
@@ -34,7 +35,8 @@ def main(cfg: DictConfig) -> None:
     app: TrainApp = OmegaConf.to_object(cfg)
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
-        run(app, run_dir, outputs=Path(hydra.utils.get_original_cwd()) / "outputs")
+        run(app, run_dir, outputs=Path(hydra.utils.get_original_cwd()) / "outputs",
+            log=logging.getLogger("run").info)
     except (ValueError, RuntimeError) as e:  # config, data, checkpoint or divergence problems
         print(f"train.py: error: {e}", file=sys.stderr)
         sys.exit(2)

@@ -3,6 +3,7 @@ defaults:
   - joint_schema
   - scenario: s51_anticipation
   - _self_
+  - override hydra/job_logging: run_log   # the printed lines also in <run dir>/<name>.log
 
 name: joint
 architecture: conf/dnf/joint_action.yaml

@@ -4,6 +4,7 @@ defaults:
   - goal: left
   - model: mtrnn
   - _self_
+  - override hydra/job_logging: run_log   # the printed lines also in <run dir>/<name>.log
 
 name: plan
 checkpoint: outputs/latest

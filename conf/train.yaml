@@ -7,6 +7,7 @@ defaults:
   - optim: adam
   - _self_
   - experiment: null
+  - override hydra/job_logging: run_log   # the printed lines also in <run dir>/<name>.log
 
 name: train
 seed: 0

@@ -206,6 +206,7 @@ def test_joint_py_writes_timeline_summary_and_figures(tmp_path):
                        timeout=300)
     assert r.returncode == 0, r.stderr
     assert "point_nut" in r.stdout and "reproduced" in r.stdout
+    assert "point_nut" in (out / "joint.log").read_text()     # the printed lines, timed
     tl = json.loads((out / "timeline.json").read_text())
     assert tl["scenario"] == "nut_conflict"
     assert tl["decisions"][0]["action"] == "point_nut" and "t" in tl["decisions"][0]

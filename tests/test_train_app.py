@@ -1,6 +1,7 @@
 """train.py's run: summary, checkpoints (atomic, validated), resume, TensorBoard, config errors."""
 
 import json
+import re
 import subprocess
 import sys
 from dataclasses import replace
@@ -126,3 +127,17 @@ def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
     assert needle in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not (tmp_path / "run" / "checkpoint.json").exists()
+
+
+def test_cli_run_writes_its_lines_to_train_log(tmp_path):
+    """What train.py prints is also in <run dir>/train.log, each line with its time, and
+    outputs/latest (under the working directory) points at the run."""
+    r = subprocess.run([sys.executable, str(ROOT / "train.py"), "loop.epochs=2",
+                        f"data.root={ROOT / 'data/demos'}", "eval.execute=false",
+                        "eval.recognize=false", "eval.is_map_n=3", "hydra.run.dir=run"],
+                       capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert r.returncode == 0, r.stderr
+    log = (tmp_path / "run" / "train.log").read_text().splitlines()
+    assert "trained 2 epochs" in r.stdout
+    assert any(re.match(r"\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d+ trained 2 epochs", ln) for ln in log)
+    assert (tmp_path / "outputs" / "latest" / "summary.json").exists()
