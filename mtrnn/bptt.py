@@ -180,8 +180,13 @@ def _grads(w: Net, d: Data, x, y_c, y_k, g_c, g_o) -> dict[str, np.ndarray]:
     T, B, N = x.shape
     C, k = y_c.shape[2], w.k
     g_c[:, :, w.mode_idx] = 0.0
-    da_c = (w.kap_c * g_c[1:]).reshape(-1, C)                  # dE/da_c(t), t = 0 .. T-2
-    da_o = (w.kap_o * g_o[1:]).reshape(-1, N)                  # dE/da_o(t)
+    if "da" not in d.work or d.work["da"][0].shape != (T - 1, B, C):
+        d.work["da"] = (np.empty((T - 1, B, C), x.dtype), np.empty((T - 1, B, N), x.dtype))
+    da_c, da_o = d.work["da"]                                 # dE/da(t), t = 0 .. T-2
+    b_c, b_o = np.empty(C, x.dtype), np.empty(N, x.dtype)     # and their sums, the biases'
+    kernels.scaled_rows(g_c, w.kap_c, da_c, b_c)
+    kernels.scaled_rows(g_o, np.full(N, w.kap_o, x.dtype), da_o, b_o)
+    da_c, da_o = da_c.reshape(-1, C), da_o.reshape(-1, N)
     tc, to = torch.from_numpy(da_c), torch.from_numpy(da_o)
     x_prev = torch.from_numpy(x[:-1].reshape(-1, N))
     # Only the first k context units exchange with the IO layer: the other rows of W_in's and
@@ -193,14 +198,16 @@ def _grads(w: Net, d: Data, x, y_c, y_k, g_c, g_o) -> dict[str, np.ndarray]:
     g_cc = (tc.T @ torch.from_numpy(y_c[:-1].reshape(-1, C))).numpy()
     g_is = np.zeros_like(w.IS)
     np.add.at(g_is, d.actions, g_c[0][:, w.is_idx])
+    for g, name in ((g_in, "W_in"), (g_cc, "W_cc"), (g_out, "W_out")):
+        g *= w.masks[name]
     return {
-        "W_in": g_in * w.masks["W_in"],
-        "W_cc": g_cc * w.masks["W_cc"],
-        "b_c": da_c.sum(0),
-        "W_out": g_out * w.masks["W_out"],
+        "W_in": g_in,
+        "W_cc": g_cc,
+        "b_c": b_c,
+        "W_out": g_out,
         "W_oo": ((to.T @ x_prev).numpy() * w.masks["W_oo"] if w.has_oo
                  else np.zeros((N, N), x.dtype)),
-        "b_o": da_o.sum(0),
+        "b_o": b_o,
         "IS": g_is,
     }
 

@@ -4,7 +4,7 @@ Forward (Arie et al. 2011 Eq 3-5): context units u_c(t+1) = lam u_c(t) + kap a_c
 sigmoid(u_c); IO units u_o(t+1) = lam_o u_o(t) + kap_o a_o(t), y_o = softmax per IO group; the
 next IO input x(t+1) = r q(t+1) + (1 - r) y_o(t+1). Backward: the error terms of Eq 9 stepped
 from the last step to the first. The weight gradients of Eq 10 are whole-sequence products and
-stay in `mtrnn.bptt`.
+stay in `mtrnn.bptt`; `scaled_rows` makes their dE/da factors and the bias gradients.
 
 Why compiled: an epoch is ~140 steps of six small products and ~25 elementwise ops on
 (batch x 280) arrays; from Python each op cost 1-2 us of call overhead (about half of an epoch
@@ -256,3 +256,22 @@ def backward(q, mask, y_c, y_o, Wk_cc, W_out, Wk_in, W_oo, has_oo, lam_c, lam_o,
                 gb[n] = dxb[n] + er + lam_o * g1b[n]
             sq += acc
     return sq
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def scaled_rows(g, kap, out, sums):
+    """out[t - 1, b] = kap * g[t, b] for t >= 1 (Eq 10's dE/da from the stepped error terms) and
+    sums = out's column sums over all its rows. No fastmath, and the rows are added one after
+    another from 0 as numpy's `out.reshape(-1, n).sum(0)` adds them: the same bits, in one pass
+    instead of three."""
+    T, B, n = g.shape
+    zero = np.zeros(1, out.dtype)[0]
+    for j in range(n):
+        sums[j] = zero
+    for t in range(1, T):
+        for b in range(B):
+            src, dst = g[t, b], out[t - 1, b]
+            for j in range(n):
+                v = kap[j] * src[j]
+                dst[j] = v
+                sums[j] += v
