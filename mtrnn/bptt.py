@@ -80,8 +80,11 @@ def net(model) -> Net:
     """`Net` for `model` (an `mtrnn.model.MTRNN`), shared by every shard of an epoch. Its
     torch ops (elementwise) run on one thread: the same numbers, and torch's other thread
     stays asleep for the lanes that follow (`mtrnn.threads`)."""
+    has_oo = bool(model.m_oo.any())
     with torch.no_grad(), torch_threads(1):
-        W_in, W_cc, W_out, W_oo = (w.numpy() for w in model.masked_weights())
+        W_in, W_cc, W_out = ((getattr(model, n) * m).numpy()
+                             for n, m in model.weight_masks().items() if n != "W_oo")
+        W_oo = (model.W_oo * model.m_oo).numpy() if has_oo else np.zeros((1, 1), W_in.dtype)
         lam_c = (1 - 1 / model.tau_c).numpy().copy()
         kap_c = (1 / model.tau_c).numpy().copy()
         lam_c[model.mode_idx], kap_c[model.mode_idx] = 1.0, 0.0
@@ -91,8 +94,6 @@ def net(model) -> Net:
     k = model._io_ctx()
     Wk_cc, Wk_in = kap_c[:, None] * W_cc, kap_c[:, None] * W_in
     c = np.ascontiguousarray
-    has_oo = bool(model.m_oo.any())
-    W_oo = c(W_oo) if has_oo else np.zeros((1, 1), W_oo.dtype)
     return Net(k=k, lam_c=lam_c, kap_c=kap_c, lam_o=1 - 1 / model.cfg.tau_io,
                kap_o=1 / model.cfg.tau_io, WkT_cc=c(Wk_cc.T), WkT_in=c(Wk_in[:k].T),
                Wk_cc=c(Wk_cc), Wk_in=c(Wk_in[:k]), bk_c=kap_c * b_c, WT_out=c(W_out[:, :k].T),
@@ -221,8 +222,8 @@ def combine(results: list[Result]) -> tuple[float, float, dict[str, torch.Tensor
     mse = sum(r.sq_err for r in results) / n
     grads = {}
     for name in results[0].grads:
-        g = results[0].grads[name].copy()
+        g = results[0].grads[name]
         for r in results[1:]:
-            g += r.grads[name]
+            g = g + r.grads[name]
         grads[name] = torch.from_numpy(g / B)
     return kl / B, mse, grads
