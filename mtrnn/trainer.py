@@ -158,11 +158,28 @@ def optimizer_tensors(opt: Adam | SGD, names: list[str]) -> dict[str, torch.Tens
 
 
 def restore_optimizer(opt: Adam | SGD, names: list[str], tensors: dict) -> None:
+    """Put a checkpoint's `optim.<param>.<key>` tensors back; a moment whose shape is not its
+    parameter's, or a parameter with only part of Adam's state, is one CheckpointError naming
+    every such tensor."""
+    from mtrnn.checkpoint import CheckpointError
+
+    problems, states = [], {}
     for name, p in zip(names, _opt_params(opt), strict=True):
         state = {k.split(".")[-1]: v.clone() for k, v in tensors.items()
                  if k.startswith(f"optim.{name}.")}
-        if state:
-            opt.state[p] = state
+        if not state:
+            continue
+        if isinstance(opt, Adam) and set(state) != {"step", "exp_avg", "exp_avg_sq"}:
+            problems.append(f"optim.{name} holds {sorted(state)}, Adam needs step, exp_avg, "
+                            f"exp_avg_sq")
+        for k, v in state.items():
+            if k != "step" and v.shape != p.shape:
+                problems.append(f"optim.{name}.{k} has shape {tuple(v.shape)}, its parameter "
+                                f"{tuple(p.shape)}")
+        states[p] = state
+    if problems:
+        raise CheckpointError("optimizer state does not fit the model: " + "; ".join(problems))
+    opt.state.update(states)
 
 
 def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopConfig,

@@ -68,3 +68,22 @@ def test_clip_scales_to_the_norm_and_returns_the_norm_before():
     assert before > 1.0
     assert total == pytest.approx(before.item(), rel=1e-5)
     assert after == pytest.approx(1.0, rel=1e-5)
+
+
+def test_restoring_a_state_that_does_not_fit_names_every_tensor():
+    from mtrnn.checkpoint import CheckpointError
+    from mtrnn.trainer import restore_optimizer
+
+    ps = _params(3)
+    opt = Adam(_groups(ps), lr=0.003)
+    names = ["a", "b", "c", "d"]
+    good = {f"optim.a.{k}": v for k, v in
+            {"step": torch.tensor(3.0), "exp_avg": torch.zeros(SHAPES[0]),
+             "exp_avg_sq": torch.zeros(SHAPES[0])}.items()}
+    bad = {**good, "optim.b.step": torch.tensor(3.0), "optim.b.exp_avg": torch.zeros(2, 2),
+           "optim.b.exp_avg_sq": torch.zeros(SHAPES[1]), "optim.c.exp_avg": torch.zeros(15)}
+    with pytest.raises(CheckpointError, match=r"optim.b.exp_avg has shape \(2, 2\).*optim.c "):
+        restore_optimizer(opt, names, bad)
+    assert not opt.state                    # nothing half restored
+    restore_optimizer(opt, names, good)
+    assert opt.state[ps[0]]["step"] == 3 and ps[1] not in opt.state
