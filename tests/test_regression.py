@@ -21,7 +21,7 @@ from robots.demos import load_demos
 
 ROOT = Path(__file__).resolve().parent.parent
 CKPT = ROOT / "tests" / "data" / "regression" / "checkpoint"
-MAX_STEP_ERR = 0.10    # worst joint, worst step (shipped model: 0.079)
+MAX_STEP_ERR = 0.10    # worst joint, worst step (shipped model: 0.069)
 MEAN_ERR = 0.012       # mean over joints and steps (shipped model: 0.008)
 
 
@@ -51,9 +51,8 @@ def test_trained_actions_are_enacted_in_the_simulator(brain):
     noise): the shipped execution (mostly predicted input, `mtrnn.execute.FEEDBACK`; arm targets
     by inverting Eq 1, `mtrnn.execute.DECODE`) reaches the action's outcome in at least 12 of 15
     runs and more often than feeding back only the real sensors (the paper's literal mode). The
-    regression model on noise seeds 0, 1, 2: 14, 15, 14 against 10, 8, 10 (with Eq 2's decode
-    and 20 % real Vd: 13, 13, 13 against 8, 7, 7); the margin allows for another CPU's rounding
-    changing a run or two."""
+    regression model on noise seeds 0, 1, 2: 15, 14, 14 against 12, 12, 11; the margin allows
+    for another CPU's rounding changing a run or two."""
     from mtrnn.execute import success_table
 
     def ok(**kw):
