@@ -11,8 +11,9 @@ through the same forward as the baseline measured in this run, and one lane's fl
 the matrix products alone: the six small products a step needs (forward and backward, the
 shapes `MTRNN.bptt` multiplies) plus the weight gradients, timed bare in the same run; then
 trains with the shipped defaults until MSE <= 0.000733 and prints the epochs, the wall time
-it took and the ms per training epoch (with the clip and the optimizer step), and the
-process's peak RSS. Sets `GOMP_SPINCOUNT` as `train.py` does (mtrnn/threads.py).
+it took and the ms per training epoch (with the clip and the optimizer step; also as a ratio
+to the products floor measured in the same run), and the process's peak RSS. Sets
+`GOMP_SPINCOUNT` as `train.py` does (mtrnn/threads.py).
 """
 
 from __future__ import annotations
@@ -142,9 +143,11 @@ def main() -> None:
               f"best {min(h['mse']):.6f}")
     else:
         n = h["epoch_at_target"] + 1
+        ms = 1000 * h["wall_s_at_target"] / n
         print(f"time to MSE <= {loop.target_mse}: {h['wall_s_at_target']:.1f} s "
-              f"({n} epochs, {1000 * h['wall_s_at_target'] / n:.1f} ms per training epoch with "
-              f"the clip and the Adam step; target: train.py <= 60 s)")
+              f"({n} epochs, {ms:.1f} ms per training epoch with the clip and the Adam step, "
+              f"{ms / floor:.2f}x one lane's products floor of this run; target: train.py "
+              f"<= 60 s)")
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"peak RSS: {rss:.0f} MiB (target <= 2048 MiB)")
 
