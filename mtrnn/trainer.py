@@ -4,8 +4,9 @@ Full-batch: every epoch runs all training sequences through the hand-written BPT
 Eq 6, gradients of Eq 8-10; `mtrnn.bptt`, split over `loop.shards` processes by
 `mtrnn.shards`) and takes one optimizer step. `optim.name = sgd` is the paper's plain
 gradient descent (Eq 7, 10); the default Adam converges far faster (both, and the clip of the
-gradients' global norm, in `mtrnn.optimizers`). A loss that turns NaN/inf or grows past `diverge_factor` x its first value stops
-training with a clear error instead of writing garbage. The loop is deterministic, so a run
+gradients' global norm, in `mtrnn.optimizers`). A loss that turns NaN/inf or grows past
+`diverge_factor` x its first value stops training with a clear error instead of writing
+garbage. The loop is deterministic, so a run
 resumed from a checkpoint ends with the same weights as one that never stopped.
 """
 
