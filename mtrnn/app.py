@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import time
 from dataclasses import asdict, dataclass, field
+from datetime import datetime
 from pathlib import Path
 
 import numpy as np
@@ -145,6 +146,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         run_dir = src.resolve()
         ckpt = run_dir / "checkpoint"
         batch = make_batch(demos, brain.maps, brain.actions)  # codes from the saved maps
+        log = _also_into(run_dir / "train.log", log)
         log(f"resuming {run_dir} at epoch {resume_meta['epoch'] + 1}")
     elif cfg.init_from:
         src = Path(cfg.init_from)
@@ -194,7 +196,8 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
                     "topographic_error": brain.maps[k].topographic_error(x)}
                 for k, x in _tpm_data(demos).items()},
     }
-    summary.update(evaluate(brain, demos, cfg.eval, writer, run_dir, log))
+    summary.update(evaluate(brain, demos, cfg.eval, writer, run_dir, log,
+                            step=len(history["loss"])))
     writer.add_hparams({"lr": cfg.optim.lr, "optim": cfg.optim.name, "epochs": cfg.loop.epochs,
                         "open_ratio": cfg.loop.open_ratio, "seed": cfg.seed},
                        {"hparam/mse": mse, "hparam/is_map_x": summary["is_map"]["share"]["X"]},
@@ -207,19 +210,31 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
 
 
 
+def _also_into(path: Path, log):
+    """`log`, with each line also appended, after its time, to `path`: a resumed run's own
+    train.log (the command's log is in the directory Hydra made for the command)."""
+    def both(msg: str) -> None:
+        log(msg)
+        stamp = datetime.now().strftime("%Y-%m-%d %H:%M:%S,%f")[:-3]
+        with open(path, "a") as f:
+            f.write(f"{stamp} {msg}\n")
+    return both
+
+
 def _tpm_data(demos) -> dict:
     return {k: torch.as_tensor(np.concatenate([getattr(d, k) for d in demos
                                                if not (k == "P" and d.mode == "other")]))
             for k in MODALITIES}
 
 
-def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) -> dict:
+def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print,
+             step: int = 0) -> dict:
     """The trained model's figures and checks, then its executed trials (`success_table`).
     The checks run on one torch thread: small ops that gain nothing from two (measured on two
     models: the same IS map, imagery and recognition in 5.7 and 7.4 s against 7.5 and 9.6 s
     on two threads). Running them beside the trials' workers was slower on two cores."""
     with torch_threads(1):
-        out = _inspect(brain, demos, ev, writer, run_dir, log)
+        out = _inspect(brain, demos, ev, writer, run_dir, log, step)
     if ev.execute:
         table = success_table(brain, brain.actions, tuple(ev.offsets), ev.trials, ev.noise,
                               feedback=tuple(ev.feedback), lead=ev.lead, decode=ev.decode)
@@ -228,7 +243,9 @@ def evaluate(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log=print) ->
     return out
 
 
-def _inspect(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log) -> dict:
+def _inspect(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log, step: int) -> dict:
+    """The checks of the trained model; TensorBoard gets them at `step` (the epochs trained),
+    so a resumed run's evaluation is beside, not over, the earlier one."""
     from mtrnn.figures import log_figure, retina_strip, time_courses
     from mtrnn.ismap import figure, is_map
 
@@ -236,8 +253,8 @@ def _inspect(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log) -> dict:
     m = is_map(brain, ev.is_map_n)
     out["is_map"] = {"n": m["n"], "share": m["share"]}
     log("IS map shares: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in m["share"].items()))
-    log_figure(writer, "is_map", figure(m), run_dir)
-    log_figure(writer, "time_courses", time_courses(brain, demos), run_dir)
+    log_figure(writer, "is_map", figure(m), run_dir, step)
+    log_figure(writer, "time_courses", time_courses(brain, demos), run_dir, step)
     labels = {}
     for a in brain.actions:
         img = brain.imagine(brain.is_of(a)[None], steps=brain.lengths[a])
@@ -245,12 +262,13 @@ def _inspect(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log) -> dict:
         own = [d for d in demos if d.action == a and d.mode == "self" and d.offset_cm == 0]
         if own:
             writer.add_image(f"retina/{a}_imagined_top_real_bottom",
-                             retina_strip(img["Vv"][0], own[0].Vv), 0)
+                             retina_strip(img["Vv"][0], own[0].Vv), step)
     out["imagery_labels"] = labels
     log("closed-loop imagery from each learned IS: "
         + ", ".join(f"{a} -> {lab}" for a, lab in labels.items()))
     emb = torch.stack([brain.is_of(d.action) for d in demos]).float()
-    writer.add_embedding(emb, metadata=[f"{d.action} {d.mode}" for d in demos], tag="IS")
+    writer.add_embedding(emb, metadata=[f"{d.action} {d.mode}" for d in demos], tag="IS",
+                         global_step=step)
     others = [d for d in demos if d.mode == "other" and d.action in brain.actions]
     if ev.recognize and others:
         from mtrnn.recognize import recognize

@@ -76,11 +76,12 @@ def retina_strip(imagined: np.ndarray, real: np.ndarray, every: int = 15) -> np.
     return np.repeat(np.repeat(img, 6, 0), 6, 1).transpose(2, 0, 1)
 
 
-def log_figure(writer, tag: str, fig, run_dir) -> None:
-    """Write a figure to TensorBoard and as run_dir/figures/<tag>.png (for people without TB)."""
+def log_figure(writer, tag: str, fig, run_dir, step: int = 0) -> None:
+    """Write a figure to TensorBoard (at `step`) and as run_dir/figures/<tag>.png (for people
+    without TB)."""
     from pathlib import Path
 
     out = Path(run_dir) / "figures" / (tag.replace("/", "_") + ".png")
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)
-    writer.add_figure(tag, fig, 0)
+    writer.add_figure(tag, fig, step)

@@ -61,6 +61,7 @@ def test_resume_ends_with_the_same_weights(tmp_path):
     a, _, _ = Brain.load(straight / "checkpoint")
     b, _, meta = Brain.load(part / "checkpoint")
     assert meta["epoch"] == 29
+    assert "resuming" in (part / "train.log").read_text()   # the resumed run's own log
     for (n, p), (_, q) in zip(a.model.named_parameters(), b.model.named_parameters(),
                               strict=True):
         assert torch.equal(p, q), n
