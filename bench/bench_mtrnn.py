@@ -12,7 +12,8 @@ the matrix products alone: the six small products a step needs (forward and back
 shapes `MTRNN.bptt` multiplies) plus the weight gradients, timed bare in the same run; then
 trains with the shipped defaults until MSE <= 0.000733 and prints the epochs, the wall time
 it took and the ms per training epoch (with the clip and the optimizer step; also as a ratio
-to the products floor measured in the same run), and the process's peak RSS. Sets
+to the products floor measured in the same run, and the steady pace: the median over
+stretches of 25 epochs), and the process's peak RSS. Sets
 `GOMP_SPINCOUNT` as `train.py` does (mtrnn/threads.py).
 """
 
@@ -136,8 +137,12 @@ def main() -> None:
     brain, batch = build(demos, TPMConfig(), MTRNNConfig(), torch.float32)
     loop = LoopConfig(epochs=args.epochs, checkpoint_every=10**9, stop_at_target=True)
     t0 = time.perf_counter()
-    h = train_loop(brain, batch, OptimConfig(), loop)
+    stamps = []     # every log_every epochs: the steady pace, without the set-up and first epoch
+    h = train_loop(brain, batch, OptimConfig(), loop,
+                   on_log=lambda epoch, _: stamps.append((epoch, time.perf_counter())))
     wall = time.perf_counter() - t0
+    pace = [1000 * (t1 - t0_) / (e1 - e0)
+            for (e0, t0_), (e1, t1) in zip(stamps[:-1], stamps[1:], strict=True) if e1 > e0]
     if h["epoch_at_target"] is None:
         print(f"MSE {loop.target_mse} not reached in {args.epochs} epochs ({wall:.1f} s); "
               f"best {min(h['mse']):.6f}")
@@ -148,6 +153,10 @@ def main() -> None:
               f"({n} epochs, {ms:.1f} ms per training epoch with the clip and the Adam step, "
               f"{ms / floor:.2f}x one lane's products floor of this run; target: train.py "
               f"<= 60 s)")
+    if pace:
+        print(f"training epoch, steady: {np.median(pace):.1f} ms (median over "
+              f"{len(pace)} stretches of {loop.log_every} epochs; min {min(pace):.1f}; "
+              f"target <= 15 ms)")
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"peak RSS: {rss:.0f} MiB (target <= 2048 MiB)")
 
