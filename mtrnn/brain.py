@@ -24,7 +24,7 @@ from tpm.som import SOM, SOMConfig
 @dataclass
 class TPMConfig:
     P: SOMConfig = field(default_factory=lambda: SOMConfig(rows=10, cols=10, sigma=0.003))
-    Vd: SOMConfig = field(default_factory=lambda: SOMConfig(rows=6, cols=6, sigma=0.002))
+    Vd: SOMConfig = field(default_factory=lambda: SOMConfig(rows=6, cols=6, sigma=0.004))
     Vv: SOMConfig = field(default_factory=lambda: SOMConfig(rows=12, cols=12, sigma=2.0))
 
 

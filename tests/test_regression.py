@@ -21,7 +21,7 @@ from robots.demos import load_demos
 
 ROOT = Path(__file__).resolve().parent.parent
 CKPT = ROOT / "tests" / "data" / "regression" / "checkpoint"
-MAX_STEP_ERR = 0.10    # worst joint, worst step (shipped model: 0.069)
+MAX_STEP_ERR = 0.10    # worst joint, worst step (shipped model: 0.049)
 MEAN_ERR = 0.012       # mean over joints and steps (shipped model: 0.008)
 
 
@@ -48,20 +48,21 @@ def test_imagery_regenerates_the_teaching_sequence(brain, teaching, action):
 
 def test_trained_actions_are_enacted_in_the_simulator(brain):
     """Acting in MuJoCo from each learned IS (offsets -2..+2 cm, seeded sensor and actuator
-    noise): the shipped execution (mostly predicted input, `mtrnn.execute.FEEDBACK`; arm targets
-    by inverting Eq 1, `mtrnn.execute.DECODE`) reaches the action's outcome in at least 12 of 15
-    runs and more often than feeding back only the real sensors (the paper's literal mode). The
-    regression model on noise seeds 0, 1, 2: 15, 14, 14 against 12, 12, 11; the margin allows
-    for another CPU's rounding changing a run or two."""
+    noise, noise seeds 0, 1, 2): the shipped execution (mostly predicted input,
+    `mtrnn.execute.FEEDBACK`; arm targets by inverting Eq 1, `mtrnn.execute.DECODE`) reaches
+    the action's outcome in at least 40 of 45 runs and more often than feeding back only the
+    real sensors (the paper's literal mode). The regression model: 15, 15, 15 against 14, 12,
+    14; the margin allows for another CPU's rounding changing a run or two."""
     from mtrnn.execute import success_table
 
     def ok(**kw):
-        table = success_table(brain, brain.actions, trials=1, noise=0.005, **kw)
-        return sum(r["ok"] for r in table.values()), table
+        tables = [success_table(brain, brain.actions, trials=1, noise=0.005, seed=s, **kw)
+                  for s in (0, 1, 2)]
+        return sum(r["ok"] for t in tables for r in t.values()), tables
 
-    mixed, table = ok()
+    mixed, tables = ok()
     real, _ = ok(feedback=(1.0, 1.0, 1.0))
-    assert mixed >= 12, table
+    assert mixed >= 40, tables
     assert mixed > real, (mixed, real)
 
 
