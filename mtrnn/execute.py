@@ -156,7 +156,7 @@ def trial_seed(seed: int, k: int, offset_cm: float = 0.0) -> int:
     return seed * 100_003 + 1000 * k + int(10 * offset_cm) + 500
 
 
-def replay_table(brain: Brain, demos, trials: int = 3, noise: float = 0.005, seed: int = 0,
+def replay_table(brain: Brain, demos, trials: int = 3, noise: float = NOISE, seed: int = 0,
                  lead: float = LEAD, decode: str = DECODE) -> dict[str, dict]:
     """Replay every taught self sequence's measured posture as arm targets (`follow`), raw and
     after the P map's round trip (Eq 1, then `decode`), `trials` times with seeded noise: how much

@@ -6,8 +6,8 @@ Eq 6, gradients of Eq 8-10; `mtrnn.bptt`, split over `loop.shards` processes by
 gradient descent (Eq 7, 10); the default Adam converges far faster (both, and the clip of the
 gradients' global norm, in `mtrnn.optimizers`). A loss that turns NaN/inf or grows past
 `diverge_factor` x its first value stops training with a clear error instead of writing
-garbage. The loop is deterministic, so a run
-resumed from a checkpoint ends with the same weights as one that never stopped.
+garbage. The loop is deterministic, so a run resumed from a checkpoint ends with the same
+weights as one that never stopped.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ import torch
 from tqdm import tqdm
 
 from mtrnn.brain import Brain, TPMConfig
+from mtrnn.checkpoint import CheckpointError
 from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
 from mtrnn.data import MODALITIES, Batch, make_batch
 from mtrnn.layout import action_distances, corner_layout
@@ -42,8 +43,6 @@ class OptimConfig:
     clip: float = 10.0          # global gradient-norm clip; 0 disables
     is_lr_scale: float = 1.0    # the IS table's learning rate is lr times this
     diverge_factor: float = 100.0
-
-
 
 
 @dataclass
@@ -162,8 +161,6 @@ def restore_optimizer(opt: Adam | SGD, names: list[str], tensors: dict) -> None:
     """Put a checkpoint's `optim.<param>.<key>` tensors back; a moment whose shape is not its
     parameter's, or a parameter with only part of Adam's state, is one CheckpointError naming
     every such tensor."""
-    from mtrnn.checkpoint import CheckpointError
-
     problems, states = [], {}
     for name, p in zip(names, _opt_params(opt), strict=True):
         state = {k.split(".")[-1]: v.clone() for k, v in tensors.items()
