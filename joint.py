@@ -22,7 +22,8 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from conf_choice import check_overrides
-from joint.app import JointApp, run_app
+from joint.app import JointApp, run_app, validate
+from runio.cli import guarded
 
 ConfigStore.instance().store(name="joint_schema", node=JointApp)
 
@@ -30,13 +31,13 @@ ConfigStore.instance().store(name="joint_schema", node=JointApp)
 @hydra.main(version_base=None, config_path="conf", config_name="joint")
 def main(cfg: DictConfig) -> None:
     app: JointApp = OmegaConf.to_object(cfg)
-    try:
-        run_app(app, Path(HydraConfig.get().runtime.output_dir), log=logging.getLogger("run").info)
-    except (ValueError, KeyError) as e:   # scenario, architecture or config problems
-        print(f"joint.py: error: {e}", file=sys.stderr)
-        sys.exit(2)
+    hc = HydraConfig.get()
+    run_dir = Path(hc.runtime.output_dir)
+    # scenario, architecture or config problems: one line, exit 2 (runio.cli)
+    guarded("joint.py", lambda: run_app(app, run_dir, log=logging.getLogger("run").info),
+            run_dir, run_dir / f"{hc.job.name}.log")
 
 
 if __name__ == "__main__":
-    check_overrides(sys.argv[1:], "joint", "joint.py", groups=("scenario",))
+    check_overrides(sys.argv[1:], "joint", "joint.py", groups=("scenario",), validate=validate)
     main()

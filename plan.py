@@ -20,7 +20,8 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from conf_choice import check_overrides
-from mtrnn.plan_app import PlanApp, run
+from mtrnn.plan_app import PlanApp, run, validate
+from runio.cli import guarded
 
 ConfigStore.instance().store(name="plan_schema", node=PlanApp)
 
@@ -28,13 +29,13 @@ ConfigStore.instance().store(name="plan_schema", node=PlanApp)
 @hydra.main(version_base=None, config_path="conf", config_name="plan")
 def main(cfg: DictConfig) -> None:
     app: PlanApp = OmegaConf.to_object(cfg)
-    try:
-        run(app, Path(HydraConfig.get().runtime.output_dir), log=logging.getLogger("run").info)
-    except (ValueError, RuntimeError, KeyError) as e:  # goal, checkpoint or config problems
-        print(f"plan.py: error: {e}", file=sys.stderr)
-        sys.exit(2)
+    hc = HydraConfig.get()
+    run_dir = Path(hc.runtime.output_dir)
+    # goal, checkpoint or config problems: one line, exit 2 (runio.cli)
+    guarded("plan.py", lambda: run(app, run_dir, log=logging.getLogger("run").info), run_dir,
+            run_dir / f"{hc.job.name}.log")
 
 
 if __name__ == "__main__":
-    check_overrides(sys.argv[1:], "plan", "plan.py", groups=("goal",))
+    check_overrides(sys.argv[1:], "plan", "plan.py", groups=("goal",), validate=validate)
     main()

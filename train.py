@@ -25,7 +25,8 @@ from hydra.core.hydra_config import HydraConfig  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
 from conf_choice import check_overrides  # noqa: E402
-from mtrnn.app import TrainApp, run  # noqa: E402
+from mtrnn.app import TrainApp, run, validate  # noqa: E402
+from runio.cli import guarded  # noqa: E402
 
 ConfigStore.instance().store(name="train_schema", node=TrainApp)
 
@@ -33,15 +34,15 @@ ConfigStore.instance().store(name="train_schema", node=TrainApp)
 @hydra.main(version_base=None, config_path="conf", config_name="train")
 def main(cfg: DictConfig) -> None:
     app: TrainApp = OmegaConf.to_object(cfg)
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
-    try:
-        run(app, run_dir, outputs=Path(hydra.utils.get_original_cwd()) / "outputs",
-            log=logging.getLogger("run").info)
-    except (ValueError, RuntimeError) as e:  # config, data, checkpoint or divergence problems
-        print(f"train.py: error: {e}", file=sys.stderr)
-        sys.exit(2)
+    hc = HydraConfig.get()
+    run_dir = Path(hc.runtime.output_dir)
+    # config, data, checkpoint or divergence problems: one line, exit 2 (runio.cli)
+    guarded("train.py", lambda: run(app, run_dir,
+                                    outputs=Path(hydra.utils.get_original_cwd()) / "outputs",
+                                    log=logging.getLogger("run").info),
+            run_dir, run_dir / f"{hc.job.name}.log")
 
 
 if __name__ == "__main__":
-    check_overrides(sys.argv[1:], "train", "train.py")
+    check_overrides(sys.argv[1:], "train", "train.py", validate=validate)
     main()

@@ -28,6 +28,11 @@ from pathlib import Path
 import numpy as np
 
 from dnf.kernel import KernelConfig
+from runio.checks import build
+
+#: The most memory a field's lateral-interaction matrices may take (float32 n x n each): a
+#: field of 16,384 neurons; beyond it a typo in `size` would try to allocate terabytes.
+MAX_KERNEL_BYTES = 1 << 30
 
 
 class ArchitectureError(ValueError):
@@ -137,6 +142,11 @@ class ArchitectureConfig:
                 p.append(f"{w}: tau must be > 0, got {f.tau}")
             if f.size < 1:
                 p.append(f"{w}: size must be >= 1, got {f.size}")
+            for k in ("beta", "k", "pop_sigma"):
+                if not getattr(f, k) > 0:
+                    p.append(f"{w}: {k} must be > 0, got {getattr(f, k)}")
+            if f.noise < 0:
+                p.append(f"{w}: noise must be >= 0, got {f.noise}")
             if f.shape and (len(f.shape) != 2 or not all(isinstance(d, int) and d > 0
                                                          for d in f.shape)):
                 p.append(f"{w}: shape must be [rows, cols] of positive integers, got {f.shape}")
@@ -146,9 +156,18 @@ class ArchitectureConfig:
                 p.append(f"{w}: dt {self.dt} exceeds tau {f.tau} (Euler would be unstable)")
             for n in sorted({n for n in f.populations if f.populations.count(n) > 1}):
                 p.append(f"{w}: duplicate population {n!r}")
+            for n in f.populations:
+                if not n or "." in n or "@" in n:
+                    p.append(f"{w}: population name {n!r} must be non-empty, without . or @")
             if len(f.populations) > f.size:
                 p.append(f"{w}: {len(f.populations)} populations do not fit in {f.size} neurons")
             p += f.kernel.validate(w)
+        kernel_bytes = sum(4 * f.size ** 2 for f in self.fields)
+        if kernel_bytes > MAX_KERNEL_BYTES:
+            big = max(self.fields, key=lambda f: f.size)
+            p.append(f"fields' interaction matrices would take {kernel_bytes / 2**30:.3g} GiB, "
+                     f"more than {MAX_KERNEL_BYTES / 2**30:.0f} GiB (largest: field {big.name} "
+                     f"of size {big.size})")
         for i, c in enumerate(self.connections):
             for end in ("source", "target"):
                 ref = getattr(c, end)
@@ -184,50 +203,41 @@ class ArchitectureConfig:
 
 
 def from_dict(d: dict, name: str = "") -> ArchitectureConfig:
-    """Build (and validate) an architecture from plain data; unknown keys are errors too."""
-    problems = []
-
-    def make(cls, data, where):
-        if not isinstance(data, dict):
-            problems.append(f"{where}: expected a mapping, got {type(data).__name__}")
-            return cls()
-        known = set(cls.__dataclass_fields__)
-        bad = sorted(set(data) - known)
-        if bad:
-            problems.append(f"{where}: unknown keys {bad}; known {sorted(known)}")
-        kw = {k: v for k, v in data.items() if k in known}
-        if cls is FieldConfig:
-            if "kernel" in kw:
-                kw["kernel"] = make(KernelConfig, kw["kernel"], f"{where}.kernel")
-            if kw.get("forget") is not None:
-                kw["forget"] = make(ForgetConfig, kw["forget"], f"{where}.forget")
-            kw["populations"] = list(kw.get("populations", []))
-            kw["shape"] = list(kw.get("shape", []))
-        try:
-            return cls(**kw)
-        except TypeError as e:
-            problems.append(f"{where}: {e}")
-            return cls()
-
+    """Build (and validate) an architecture from plain data: every key type-checked by the
+    dataclasses' annotations (a string for a number, 10.5 neurons, NaN, a bare string for a
+    list are errors), unknown keys are errors too."""
+    problems: list[str] = []
+    if not isinstance(d, dict):
+        raise ArchitectureError(f"architecture {name or '<unnamed>'}: expected a mapping")
     # `templates:` only holds YAML anchors that fields merge in (`<<: *decision`)
-    top = make(ArchitectureConfig, {k: v for k, v in d.items()
-                                    if k not in ("fields", "connections", "templates")},
-               "architecture")
+    top = build(ArchitectureConfig, {k: v for k, v in d.items()
+                                     if k not in ("fields", "connections", "templates")},
+                "architecture", problems)
     top.name = top.name or name
-    top.fields = [make(FieldConfig, f, f"fields[{i}]") for i, f in enumerate(d.get("fields", []))]
+    for key in ("fields", "connections"):
+        if not isinstance(d.get(key, []), list):
+            problems.append(f"{key} must be a list, got {d[key]!r}")
+    fields = d.get("fields", []) if isinstance(d.get("fields", []), list) else []
+    top.fields = [build(FieldConfig, f, f"fields[{i}]", problems) for i, f in enumerate(fields)]
     top.connections = []
-    for i, c in enumerate(d.get("connections", [])):
-        if isinstance(c, dict):   # lists of sources / targets: one connection per pair
-            srcs, tgts = c.get("source", ""), c.get("target", "")
-            for s in (srcs if isinstance(srcs, list) else [srcs]):
-                for t in (tgts if isinstance(tgts, list) else [tgts]):
-                    top.connections.append(make(ConnectionConfig, {**c, "source": s,
-                                                                   "target": t},
-                                                f"connections[{i}]"))
-        else:
-            top.connections.append(make(ConnectionConfig, c, f"connections[{i}]"))
+    conns = d.get("connections", []) if isinstance(d.get("connections", []), list) else []
+    for i, c in enumerate(conns):
+        if not isinstance(c, dict):
+            top.connections.append(build(ConnectionConfig, c, f"connections[{i}]", problems))
+            continue
+        ends = {}
+        for end in ("source", "target"):      # lists: one connection per pair
+            v = c.get(end, "")
+            ends[end] = v if isinstance(v, list) else [v]
+            if isinstance(v, list) and not v:
+                problems.append(f"connections[{i}].{end} is an empty list (no connection)")
+        for s_ in ends["source"]:
+            for t in ends["target"]:
+                top.connections.append(build(ConnectionConfig, {**c, "source": s_, "target": t},
+                                             f"connections[{i}]", problems))
     if problems:
-        raise ArchitectureError(f"architecture {top.name or '<unnamed>'}: " + "; ".join(problems))
+        raise ArchitectureError(f"architecture {top.name or '<unnamed>'}: "
+                                + "; ".join(dict.fromkeys(problems)))
     return top.check()
 
 

@@ -36,8 +36,10 @@ class KernelConfig:
         p = []
         if self.kind not in KINDS:
             p.append(f"{where}: kernel kind {self.kind!r} unknown; known {KINDS}")
-        if self.sigma <= 0 or (self.kind == "mexican_hat" and self.sigma_inh <= 0):
-            p.append(f"{where}: kernel widths must be > 0")
+        if not self.sigma > 0:
+            p.append(f"{where}: kernel.sigma must be > 0, got {self.sigma}")
+        if self.kind == "mexican_hat" and not self.sigma_inh > 0:
+            p.append(f"{where}: kernel.sigma_inh must be > 0, got {self.sigma_inh}")
         if self.cutoff < 0:
             p.append(f"{where}: kernel cutoff must be >= 0")
         return p

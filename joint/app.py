@@ -12,10 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from dnf.config import load
+from dnf.config import ArchitectureError, load
 from joint.robot import RobotConfig
-from joint.scenario import ROOT, ScenarioConfig, run
+from joint.scenario import ROOT, ScenarioConfig, budget_problems, run
 from runio.atomic import write_json
+from runio.checks import nonfinite
 
 
 @dataclass
@@ -38,13 +39,34 @@ def table(timeline: dict) -> list[str]:
     return rows
 
 
+def architecture(cfg: JointApp):
+    path = Path(cfg.architecture)
+    return load(path if path.is_absolute() else ROOT / path)
+
+
+def validate(cfg: JointApp) -> list[str]:
+    """Every problem of a joint-action run's config, the architecture's and the scenario's
+    included, each naming its key (checked before Hydra makes a run directory)."""
+    problems = nonfinite(cfg)
+    if problems:
+        return problems
+    try:
+        arch = architecture(cfg)
+    except ArchitectureError as e:
+        return [f"architecture {cfg.architecture!r}: {e}"]
+    problems = cfg.scenario.validate(arch) + cfg.robot.validate()
+    if cfg.seed < 0:
+        problems.append(f"seed must be >= 0, got {cfg.seed}")
+    return problems + budget_problems(cfg.scenario.end_s, cfg.dt_s, arch)
+
+
 def run_app(cfg: JointApp, run_dir: Path, log=print) -> dict:
+    problems = validate(cfg)
+    if problems:
+        raise ValueError("; ".join(problems))
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    arch_path = Path(cfg.architecture)
-    arch = load(arch_path if arch_path.is_absolute() else ROOT / arch_path)
-    if cfg.dt_s <= 0:
-        raise ValueError(f"dt_s must be > 0, got {cfg.dt_s}")
+    arch = architecture(cfg)
     timeline, hist = run(cfg.scenario, cfg.robot, arch, dt_s=cfg.dt_s, seed=cfg.seed)
     sc = cfg.scenario
     log(f"scenario {sc.name} ({sc.paper}): {timeline['end_s']:.1f} s simulated in "

@@ -101,6 +101,8 @@ class StepConfig:
             p.append(f"{where}: duration must be > 0")
         if self.delay < 0:
             p.append(f"{where}: delay must be >= 0")
+        if self.at is not None and self.at < 0:
+            p.append(f"{where}: at must be >= 0 (seconds), got {self.at}")
         return p
 
 

@@ -9,12 +9,12 @@ them) beside ours, and the task times of 001 Experiment 4 beside the paper's Tab
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from pathlib import Path
 
 from joint.scenario import ROOT, load_scenario, merged, run
+from runio.cli import Parser, existing_dir
 
 PAPER_EXP4_S = {"exp4_fear": 175.0, "exp4_neutral": 150.0, "exp4_happy": 110.0}
 PICTURES = {"s51_anticipation": ["ASHA", "IL", "CSGL_next", "AEHA"],
@@ -23,14 +23,15 @@ PICTURES = {"s51_anticipation": ["ASHA", "IL", "CSGL_next", "AEHA"],
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--pictures", default="", help="write space-time PNGs into this folder")
+    ap = Parser(prog="python -m joint.report", description=__doc__.splitlines()[0])
+    ap.add_argument("--pictures", type=existing_dir, default=None,
+                    help="write space-time PNGs into this (existing) folder")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     rows, times, ok_all = [], {}, True
     for path in sorted((ROOT / "conf" / "scenario").glob("*.yaml")):
         cfg = load_scenario(path)
-        want_pic = bool(args.pictures) and cfg.name in PICTURES
+        want_pic = args.pictures is not None and cfg.name in PICTURES
         tl, hist = run(cfg, record=want_pic)
         rep = tl["reproduced"]
         ok = all(rep.values())

@@ -74,9 +74,16 @@ class RobotConfig:
                 p.append(f"robot.move_s: missing {v!r}")
             if v not in self.speech:
                 p.append(f"robot.speech: missing {v!r}")
-        for k in ("hold_s", "speech_s", "cos_s"):
+        for k in ("hold_s", "speech_s", "cos_s", "cos", "vision", "erase", "resting_face"):
             if getattr(self, k) < 0:
-                p.append(f"robot.{k} must be >= 0")
+                p.append(f"robot.{k} must be >= 0, got {getattr(self, k)}")
+        for v, t in self.move_s.items():
+            if not t > 0:
+                p.append(f"robot.move_s.{v} must be > 0 (seconds), got {t}")
+        for emotion, tempo in self.tempo.items():
+            for k in ("move", "speech"):
+                if not getattr(tempo, k) > 0:
+                    p.append(f"robot.tempo.{emotion}.{k} must be > 0, got {getattr(tempo, k)}")
         return p
 
 

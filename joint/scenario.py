@@ -17,12 +17,39 @@ import torch
 
 from dnf.architecture import Architecture
 from dnf.config import ArchitectureConfig, load
-from joint.partner import Partner, StepConfig
+from joint.partner import AUS, Partner, StepConfig
 from joint.robot import Robot, RobotConfig
 from joint.world import SECTIONS, World, WorldConfig
+from runio.checks import build
 
 ROOT = Path(__file__).resolve().parent.parent
 ARCHITECTURE = ROOT / "conf" / "dnf" / "joint_action.yaml"
+#: The most Euler steps a run may take, and the most memory its field history may hold: the
+#: longest shipped scenario (001 Experiment 4) takes ~4,000 steps of ~0.8 MB each at 0.05 s.
+MAX_STEPS = 200_000
+MAX_HISTORY_BYTES = 2 << 30
+
+
+def budget_problems(end_s: float, dt_s: float, arch: ArchitectureConfig,
+                    record: bool = True) -> list[str]:
+    """Whether a run of `end_s` seconds in steps of `dt_s` fits the step and memory limits
+    (a run far beyond them would run for hours or fail allocating its history)."""
+    if not 0 < dt_s <= 1:
+        return [f"dt_s must be in (0, 1] seconds per step, got {dt_s}"]
+    if not end_s > 0:
+        return [f"scenario.end_s must be > 0, got {end_s}"]
+    steps = end_s / dt_s
+    neurons = sum(f.size for f in arch.fields)
+    if steps < 10:
+        return [f"scenario.end_s / dt_s = {end_s:g} / {dt_s:g}: fewer than 10 steps"]
+    if steps > MAX_STEPS:
+        return [f"scenario.end_s / dt_s = {end_s:g} / {dt_s:g} = {steps:.3g} steps, more than "
+                f"{MAX_STEPS} (raise dt_s or shorten the scenario)"]
+    if record and steps * neurons * 4 > MAX_HISTORY_BYTES:
+        return [f"the field history of {steps:.0f} steps x {neurons} neurons would take "
+                f"{steps * neurons * 4 / 2**30:.1f} GiB, more than "
+                f"{MAX_HISTORY_BYTES / 2**30:.0f} GiB (raise dt_s or shorten the scenario)"]
+    return []
 
 
 @dataclass
@@ -53,6 +80,9 @@ class ScenarioConfig:
     def validate(self, arch: ArchitectureConfig) -> list[str]:
         w = f"scenario {self.name or '<unnamed>'}"
         p = self.world.validate(f"{w}: world")
+        for a in self.world.face or []:
+            if a not in AUS:
+                p.append(f"{w}: world.face: unknown action unit {a!r}; known {', '.join(AUS)}")
         acts = arch.field("AEHA").populations
         faces = arch.field("AEFA").populations
         for i, s in enumerate(self.partner):
@@ -63,9 +93,11 @@ class ScenarioConfig:
         for f in self.figures:
             if f not in names:
                 p.append(f"{w}: figures: unknown field {f!r}")
-        for a in self.expect.decisions + self.expect.not_decided:
-            if a not in acts:
-                p.append(f"{w}: expect: {a!r} is not an AEHA action; actions: {', '.join(acts)}")
+        for key in ("decisions", "not_decided"):
+            for a in getattr(self.expect, key):
+                if a not in acts:
+                    p.append(f"{w}: expect.{key}: {a!r} is not an AEHA action; actions: "
+                             f"{', '.join(acts)}")
         for e in self.expect.errors:
             kind, _, x = e.partition(":")
             fld = {"intention": "EML_intention", "means": "EML_means",
@@ -81,6 +113,8 @@ class ScenarioConfig:
                 p.append(f"{w}: expect.emotions: {e!r} is not one of {', '.join(emos)}")
         if self.end_s <= 0:
             p.append(f"{w}: end_s must be > 0")
+        if self.tail_s < 0:
+            p.append(f"{w}: tail_s must be >= 0, got {self.tail_s}")
         return p
 
 
@@ -122,7 +156,8 @@ def run(cfg: ScenarioConfig, robot_cfg: RobotConfig | None = None,
     t0 = time.perf_counter()
     arch_cfg = arch_cfg or load(ARCHITECTURE)
     robot_cfg = robot_cfg or RobotConfig()
-    problems = cfg.validate(arch_cfg) + robot_cfg.validate()
+    problems = cfg.validate(arch_cfg) + robot_cfg.validate() + \
+        budget_problems(cfg.end_s, dt_s, arch_cfg, record)
     if problems:
         raise ValueError("; ".join(problems))
     arch = Architecture(arch_cfg, seed=seed)
@@ -168,15 +203,20 @@ def run(cfg: ScenarioConfig, robot_cfg: RobotConfig | None = None,
 
 
 def load_scenario(path: str | Path) -> ScenarioConfig:
-    """A conf/scenario/*.yaml file as a ScenarioConfig (through OmegaConf's schema, so an
-    unknown key or a wrong type is one clear error)."""
-    from omegaconf import OmegaConf
-    from omegaconf.errors import OmegaConfBaseException
+    """A conf/scenario/*.yaml file as a ScenarioConfig, every key type-checked by the
+    dataclasses' annotations (`runio.checks.build`): an unknown key, a wrong type or NaN is one
+    clear error naming the key. (Composed by joint.py through Hydra, the same file gets
+    OmegaConf's conversions instead, which read 7 as true for a bool; the values are checked
+    alike by `ScenarioConfig.validate`.)"""
+    import yaml
 
     path = Path(path)
     try:
-        raw = OmegaConf.load(path)
-        merged_cfg = OmegaConf.merge(OmegaConf.structured(ScenarioConfig), raw)
-        return OmegaConf.to_object(merged_cfg)
-    except (OSError, OmegaConfBaseException) as e:
-        raise ValueError(f"{path}: {e}".splitlines()[0]) from e
+        raw = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise ValueError(f"{path}: cannot read ({e})".splitlines()[0]) from e
+    problems: list[str] = []
+    cfg = build(ScenarioConfig, raw, "scenario", problems)
+    if problems:
+        raise ValueError(f"{path}: " + "; ".join(problems))
+    return cfg

@@ -45,8 +45,9 @@ class WorldConfig:
             for part, n in getattr(self, side).items():
                 if part not in PARTS:
                     p.append(f"{where}.{side}: unknown part {part!r}; parts: {', '.join(PARTS)}")
-                if not isinstance(n, int) or n < 0:
-                    p.append(f"{where}.{side}.{part}: count must be an integer >= 0, got {n!r}")
+                if not isinstance(n, int) or isinstance(n, bool) or not 0 <= n <= 100:
+                    p.append(f"{where}.{side}.{part}: count must be an integer in 0..100, "
+                             f"got {n!r}")
         for s in self.achieved:
             if s not in SUBGOALS:
                 p.append(f"{where}.achieved: unknown sub-goal {s!r}; sub-goals: "

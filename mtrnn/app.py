@@ -9,14 +9,13 @@ from __future__ import annotations
 import os
 import time
 from dataclasses import asdict, dataclass, field
-from datetime import datetime
 from pathlib import Path
 
 import numpy as np
 import torch
 
 from mtrnn.brain import Brain, TPMConfig
-from mtrnn.checkpoint import CheckpointError
+from mtrnn.checkpoint import CheckpointError, json_path
 from mtrnn.data import MODALITIES, make_batch
 from mtrnn.execute import (
     DECODE,
@@ -33,6 +32,7 @@ from mtrnn.threads import torch_threads
 from mtrnn.trainer import (
     LoopConfig,
     OptimConfig,
+    TrainingDiverged,
     build,
     extend,
     final_mse,
@@ -40,8 +40,12 @@ from mtrnn.trainer import (
     optimizer_tensors,
     train_loop,
 )
-from robots.demos import load_demos
+from robots.demos import MODES, load_demos
+from robots.env import OFFSET_CM, placement_problems
+from robots.outcome import ACTIONS
 from runio.atomic import write_json
+from runio.checks import is_int, is_real, nonfinite, show
+from runio.cli import append_log
 
 
 @dataclass
@@ -87,29 +91,76 @@ class TrainApp:
 
 
 def validate(cfg: TrainApp) -> list[str]:
-    problems = list(cfg.model.validate())
+    """Every problem of a training config, each naming its key (checked before Hydra makes a
+    run directory: `conf_choice.check_overrides`, and again by `run`)."""
+    problems = nonfinite(cfg)
+    if problems:
+        return problems
+    problems += [f"model.{p}" for p in cfg.model.validate()]
     if cfg.optim.name not in ("adam", "sgd"):
         problems.append(f"optim.name must be adam or sgd, got {cfg.optim.name!r}")
-    if cfg.optim.lr <= 0:
-        problems.append(f"optim.lr must be > 0, got {cfg.optim.lr}")
+    if not 0 < cfg.optim.lr <= 10:
+        problems.append(f"optim.lr must be in (0, 10], got {cfg.optim.lr}")
+    if not all(0 <= b < 1 for b in cfg.optim.betas):
+        problems.append(f"optim.betas must be in [0, 1), got {list(cfg.optim.betas)}")
+    if cfg.optim.clip < 0:
+        problems.append(f"optim.clip must be >= 0 (0: off), got {cfg.optim.clip}")
+    if cfg.optim.is_lr_scale < 0:
+        problems.append(f"optim.is_lr_scale must be >= 0, got {cfg.optim.is_lr_scale}")
+    if cfg.optim.diverge_factor <= 1:
+        problems.append(f"optim.diverge_factor must be > 1, got {cfg.optim.diverge_factor}")
     if not 0 <= cfg.loop.open_ratio <= 1:
         problems.append(f"loop.open_ratio must be in [0, 1], got {cfg.loop.open_ratio}")
-    if cfg.loop.epochs < 1:
-        problems.append(f"loop.epochs must be >= 1, got {cfg.loop.epochs}")
-    if cfg.loop.shards < 1:
-        problems.append(f"loop.shards must be >= 1, got {cfg.loop.shards}")
-    bad = [a for a in cfg.data.actions if a not in ("RK", "RL", "UK", "UL")]
+    for k in ("epochs", "shards", "checkpoint_every", "log_every"):
+        if getattr(cfg.loop, k) < 1:
+            problems.append(f"loop.{k} must be >= 1, got {getattr(cfg.loop, k)}")
+    if cfg.loop.target_mse <= 0:
+        problems.append(f"loop.target_mse must be > 0, got {cfg.loop.target_mse}")
+    if not cfg.data.actions:
+        problems.append("data.actions is empty")
+    bad = [a for a in cfg.data.actions if a not in ACTIONS]
     if bad:
-        problems.append(f"data.actions has unknown actions {bad}; known: RK, RL, UK, UL")
+        problems.append(f"data.actions has unknown actions {bad}; known: {', '.join(ACTIONS)}")
+    bad = [m for m in cfg.data.modes if m not in MODES]
+    if bad or not cfg.data.modes:
+        problems.append(f"data.modes must be some of {', '.join(MODES)}, got {cfg.data.modes}")
     bad = [a for a in cfg.data.observe_only if a not in cfg.data.actions]
     if bad:
         problems.append(f"data.observe_only {bad} must also be in data.actions")
     if cfg.resume and cfg.init_from:
         problems.append("resume and init_from exclude each other")
-    problems += feedback_problems("eval.feedback", cfg.eval.feedback)
-    problems += decode_problems("eval.decode", cfg.eval.decode)
-    if cfg.threads < 1:
-        problems.append(f"threads must be >= 1, got {cfg.threads}")
+    for k in MODALITIES:
+        problems += getattr(cfg.tpm, k).validate(f"tpm.{k}")
+    ev = cfg.eval
+    problems += feedback_problems("eval.feedback", ev.feedback)
+    problems += decode_problems("eval.decode", ev.decode)
+    problems += placement_problems("eval.offsets", ev.offsets, OFFSET_CM)
+    if ev.is_map_n < 2 or ev.is_map_n > 101:
+        problems.append(f"eval.is_map_n must be in 2..101, got {ev.is_map_n}")
+    if not 1 <= ev.trials <= 1000:
+        problems.append(f"eval.trials must be in 1..1000, got {ev.trials}")
+    if not 0 <= ev.noise <= 0.5:
+        problems.append(f"eval.noise must be in [0, 0.5] (scaled units), got {ev.noise}")
+    if not 0 <= ev.lead <= 2:
+        problems.append(f"eval.lead must be in [0, 2], got {ev.lead}")
+    if not 1 <= cfg.threads <= 256:
+        problems.append(f"threads must be in 1..256, got {cfg.threads}")
+    for key, seed in (("seed", cfg.seed), ("model.seed", cfg.model.seed)):
+        if seed < 0:
+            problems.append(f"{key} must be >= 0, got {seed}")
+    units = tuple(getattr(cfg.tpm, k).rows * getattr(cfg.tpm, k).cols for k in MODALITIES)
+    if tuple(cfg.model.io_groups) != units:
+        problems.append(f"model.io_groups {list(cfg.model.io_groups)} must be the TPMs' units "
+                        f"(rows x cols of tpm.P, tpm.Vd, tpm.Vv: {list(units)})")
+    if not (Path(cfg.data.root) / "index.json").is_file():
+        problems.append(f"data.root {cfg.data.root!r}: no demonstrations there (no index.json;"
+                        " record them with `python -m robots.record`)")
+    if cfg.loop.shards > 64:
+        problems.append(f"loop.shards must be <= 64, got {cfg.loop.shards}")
+    for key in ("init_from", "resume_dir"):
+        src = getattr(cfg, key)
+        if src and not json_path(src).is_file():
+            problems.append(f"{key} {src!r}: no checkpoint there")
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
     return problems
@@ -143,6 +194,10 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         src = Path(cfg.resume_dir) if cfg.resume_dir else (outputs or run_dir.parent) / "latest"
         brain, resume_tensors, resume_meta = Brain.load(src.resolve() / "checkpoint",
                                                         expect=cfg.model)
+        problems = resume_problems(resume_meta, cfg, brain, demos)
+        if problems:      # before anything is written into the resumed run's folder
+            raise CheckpointError(f"{src.resolve() / 'checkpoint.json'}: cannot resume: "
+                                  + "; ".join(problems))
         run_dir = src.resolve()
         ckpt = run_dir / "checkpoint"
         batch = make_batch(demos, brain.maps, brain.actions)  # codes from the saved maps
@@ -170,9 +225,12 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         writer.add_scalar("train/loss", d["loss"], epoch)
         writer.add_scalar("train/mse", d["mse"], epoch)
 
+    saved = {"epoch": resume_meta["epoch"] if resume_meta else None}
+
     def on_checkpoint(epoch, opt, history):
         brain.save(ckpt, optimizer_tensors(opt, [n for n, _ in optim_params(brain.model)]),
                    {"epoch": epoch, "history": history, "config": asdict(cfg)})
+        saved["epoch"] = epoch
 
     start = 0
     opt_t, history = None, None
@@ -180,8 +238,14 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         start = resume_meta["epoch"] + 1
         opt_t = {k: v for k, v in resume_tensors.items() if k.startswith("optim.")}
         history = resume_meta["history"]
-    history = train_loop(brain, batch, cfg.optim, cfg.loop, start, opt_t, history,
-                         on_log, on_checkpoint)
+    try:
+        history = train_loop(brain, batch, cfg.optim, cfg.loop, start, opt_t, history,
+                             on_log, on_checkpoint)
+    except TrainingDiverged as e:
+        writer.close()
+        kept = (f"the last good checkpoint, epoch {saved['epoch']}, is kept in {ckpt}"
+                if saved["epoch"] is not None else "no checkpoint was written")
+        raise TrainingDiverged(f"{e}; {kept}") from None
     mse, by_mod = final_mse(brain, batch)
     log(f"trained {len(history['loss'])} epochs in {history['wall_s']:.1f} s: MSE {mse:.6f} "
         f"(paper 0.000733; first reached at epoch {history['epoch_at_target']})")
@@ -210,14 +274,44 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
 
 
 
+def resume_problems(meta: dict, cfg: TrainApp, brain: Brain, demos) -> list[str]:
+    """What keeps a checkpoint from being resumed by `cfg` (its training state, its optimizer,
+    the sequences' actions)."""
+    p = []
+    epoch, h = meta.get("epoch"), meta.get("history")
+    if not (is_int(epoch) and epoch >= 0):
+        p.append(f"'epoch' must be an integer >= 0, got {show(epoch)} (a checkpoint not "
+                 "written by training)")
+    if not isinstance(h, dict):
+        p.append("no training 'history' (a checkpoint not written by training)")
+    elif is_int(epoch):
+        for k in ("loss", "mse"):
+            v = h.get(k)
+            if not (isinstance(v, list) and len(v) == epoch + 1 and all(map(is_real, v))):
+                p.append(f"history.{k} must be {epoch + 1} finite numbers")
+        if not is_real(h.get("wall_s")):
+            p.append("history.wall_s must be a number")
+        if not (h.get("epoch_at_target") is None or is_int(h["epoch_at_target"])):
+            p.append("history.epoch_at_target must be an epoch or null")
+    if is_int(epoch) and epoch + 1 >= cfg.loop.epochs:
+        p.append(f"it has trained {epoch + 1} epochs, loop.epochs is {cfg.loop.epochs}: "
+                 "nothing to resume (raise loop.epochs)")
+    was = (meta.get("config") or {}).get("optim", {}).get("name") \
+        if isinstance(meta.get("config"), dict) else None
+    if was is not None and was != cfg.optim.name:
+        p.append(f"it was trained with optim {was!r}, the config says {cfg.optim.name!r}")
+    other = sorted({d.action for d in demos} - set(brain.actions))
+    if other:
+        p.append(f"the sequences hold actions {other} it has not learned ({brain.actions})")
+    return p
+
+
 def _also_into(path: Path, log):
     """`log`, with each line also appended, after its time, to `path`: a resumed run's own
     train.log (the command's log is in the directory Hydra made for the command)."""
     def both(msg: str) -> None:
         log(msg)
-        stamp = datetime.now().strftime("%Y-%m-%d %H:%M:%S,%f")[:-3]
-        with open(path, "a") as f:
-            f.write(f"{stamp} {msg}\n")
+        append_log(path, msg)
     return both
 
 

@@ -12,12 +12,13 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 import torch
 
-from mtrnn.checkpoint import CheckpointError
+from mtrnn.checkpoint import CheckpointError, json_path
 from mtrnn.checkpoint import load as load_ckpt
 from mtrnn.checkpoint import save as save_ckpt
 from mtrnn.classify import PrimitiveClassifier
 from mtrnn.data import MODALITIES, decode, encode
 from mtrnn.model import MTRNN, MTRNNConfig
+from runio.checks import build, is_int, show
 from tpm.som import SOM, SOMConfig
 
 
@@ -93,39 +94,91 @@ class Brain:
 
     @classmethod
     def load(cls, path, expect: MTRNNConfig | None = None) -> tuple[Brain, dict, dict]:
-        """Load a checkpoint; with `expect`, refuse one whose model size differs."""
+        """Load a checkpoint; with `expect`, refuse one whose model size differs. Everything
+        the JSON and the tensors say is checked first (types, sizes, shapes, finite values):
+        one CheckpointError lists every problem, naming the file."""
         tensors, meta = load_ckpt(path)
-        try:
-            cfg = MTRNNConfig(**meta["mtrnn"])
-            cfg.io_groups = tuple(cfg.io_groups)
-            if expect is not None:
-                diffs = [f"{k}: checkpoint {getattr(cfg, k)} vs config {getattr(expect, k)}"
-                         for k in ("io_groups", "n_fast", "n_slow", "n_is", "n_mode")
-                         if tuple(np.atleast_1d(getattr(cfg, k))) !=
-                         tuple(np.atleast_1d(getattr(expect, k)))]
-                if diffs:
-                    raise CheckpointError(f"{path}: checkpoint is of another model size ("
-                                          + "; ".join(diffs) + ")")
-            dtype = getattr(torch, meta.get("dtype", "float32"))
-            model = MTRNN(cfg, len(meta["actions"])).to(dtype)
-            state = {k[len("model."):]: v for k, v in tensors.items() if k.startswith("model.")}
-            missing = set(dict(model.named_parameters())) - set(state)
-            if missing:
-                raise CheckpointError(f"{path}: tensors missing: {sorted(missing)}")
-            with torch.no_grad():
-                for k, p in model.named_parameters():
-                    if p.shape != state[k].shape:
-                        raise CheckpointError(f"{path}: tensor model.{k} has shape "
-                                              f"{tuple(state[k].shape)}, the config gives "
-                                              f"{tuple(p.shape)}")
-                    p.copy_(state[k])
-            maps = {}
+        where = json_path(path)
+        problems: list[str] = []
+
+        def need(key, ok, what):
+            v = meta.get(key)
+            if key not in meta:
+                problems.append(f"missing key {key!r}")
+            elif not ok(v):
+                problems.append(f"{key!r} must be {what}, got {show(v)}")
+            else:
+                return v
+            return None
+
+        cfg = build(MTRNNConfig, meta["mtrnn"], "mtrnn", problems, complete=True) if isinstance(
+            meta.get("mtrnn"), dict) else need("mtrnn", lambda v: False, "an object")
+        if cfg is not None and not problems:
+            problems += [f"mtrnn: {p}" for p in cfg.validate()]
+        actions = need("actions", lambda v: isinstance(v, list) and v and all(
+            isinstance(a, str) and a for a in v) and len(set(v)) == len(v),
+            "a list of distinct action names")
+        lengths = need("lengths", lambda v: isinstance(v, dict) and all(
+            is_int(n) and 2 <= n <= 1000 for n in v.values()),
+            "an object of step counts in 2..1000")
+        if actions and lengths is not None and set(actions) - set(lengths):
+            problems.append(f"'lengths' lacks {sorted(set(actions) - set(lengths))}")
+        dtype = meta.get("dtype", "float32")
+        if dtype not in ("float32", "float64"):
+            problems.append(f"'dtype' must be float32 or float64, got {show(dtype)}")
+        som = {}
+        tpm = need("tpm", lambda v: isinstance(v, dict), "an object")
+        if tpm is not None:
             for k in MODALITIES:
-                m = SOM(SOMConfig(**meta["tpm"][k]), DIMS[k])
+                if k not in tpm:
+                    problems.append(f"tpm: missing map {k!r}")
+                else:
+                    som[k] = build(SOMConfig, tpm[k], f"tpm.{k}", problems, complete=True)
+                    problems += som[k].validate(f"tpm.{k}")
+        if cfg is not None and len(som) == len(MODALITIES) and not problems:
+            units = tuple(som[k].rows * som[k].cols for k in MODALITIES)
+            if tuple(cfg.io_groups) != units:
+                problems.append(f"mtrnn.io_groups {list(cfg.io_groups)} are not the TPMs' "
+                                f"units {list(units)}")
+        clf = need("classifier", lambda v: isinstance(v, dict), "an object")
+        if clf is not None:
+            problems += PrimitiveClassifier.state_problems(clf)
+            if actions and isinstance(clf.get("templates"), dict):
+                lack = sorted({p for a in actions for p in a} - set(clf["templates"]))
+                if lack:
+                    problems.append(f"classifier.templates lacks {lack}, primitives of the "
+                                    f"learned actions {actions}")
+        if not problems and expect is not None:
+            diffs = [f"{k}: checkpoint {getattr(cfg, k)} vs config {getattr(expect, k)}"
+                     for k in ("io_groups", "n_fast", "n_slow", "n_is", "n_mode")
+                     if tuple(np.atleast_1d(getattr(cfg, k))) !=
+                     tuple(np.atleast_1d(getattr(expect, k)))]
+            if diffs:
+                raise CheckpointError(f"{where}: checkpoint is of another model size ("
+                                      + "; ".join(diffs) + ")")
+        if problems:
+            raise CheckpointError(f"{where}: " + "; ".join(problems))
+        model = MTRNN(cfg, len(actions)).to(getattr(torch, dtype))
+        maps = {k: SOM(c, DIMS[k]) for k, c in som.items()}
+        want = {f"model.{k}": p.shape for k, p in model.named_parameters()}
+        want.update({f"tpm.{k}.ref": m.ref.shape for k, m in maps.items()})
+        want["x0"] = torch.Size([model.n_io])
+        for k, shape in want.items():
+            if k not in tensors:
+                problems.append(f"tensor {k} missing")
+            elif not tensors[k].is_floating_point():
+                problems.append(f"tensor {k} has dtype {str(tensors[k].dtype)[6:]}, expected "
+                                "a float")
+            elif tensors[k].shape != shape:
+                problems.append(f"tensor {k} has shape {tuple(tensors[k].shape)}, the "
+                                f"config (mtrnn, tpm, actions) gives {tuple(shape)}")
+        if problems:
+            raise CheckpointError(f"{where}: " + "; ".join(problems))
+        with torch.no_grad():
+            for k, p in model.named_parameters():
+                p.copy_(tensors[f"model.{k}"])
+            for k, m in maps.items():
                 m.ref.copy_(tensors[f"tpm.{k}.ref"])
-                maps[k] = m
-            clf = PrimitiveClassifier.from_state(meta["classifier"])
-        except (KeyError, TypeError) as e:
-            raise CheckpointError(f"{path}: checkpoint lacks or mangles {e}") from e
-        return cls(maps, model, meta["actions"], clf, meta["lengths"], tensors["x0"]), \
-            tensors, meta
+        brain = cls(maps, model, actions, PrimitiveClassifier.from_state(clf),
+                    {a: lengths[a] for a in actions}, tensors["x0"])
+        return brain, tensors, meta

@@ -20,6 +20,7 @@ import numpy as np
 from robots.demos import Demo
 from robots.ik import HandIK
 from robots.model import SceneModel, unscale
+from runio.checks import build, is_real
 
 FIRST, SECOND = ("R", "U"), ("K", "L")
 
@@ -118,6 +119,31 @@ class PrimitiveClassifier:
     def state(self) -> dict:
         return {"templates": {k: v.tolist() for k, v in self.templates.items()},
                 "home": self.home.tolist(), "cfg": self.cfg.__dict__}
+
+    @staticmethod
+    def state_problems(s: dict) -> list[str]:
+        """What is wrong with a saved `state()` (a checkpoint's 'classifier')."""
+        p: list[str] = []
+        cfg = build(ClassifierConfig, s.get("cfg"), "classifier.cfg", p, complete=True)
+        if not 2 <= cfg.points <= 1000 or not cfg.reject > 0 or not cfg.still > 0:
+            p.append(f"classifier.cfg: points must be in 2..1000, reject and still > 0, got "
+                     f"{cfg.points}, {cfg.reject}, {cfg.still}")
+            return p
+        t = s.get("templates")
+        if not isinstance(t, dict) or not set(t) <= set(FIRST + SECOND) or \
+                not any(k in t for k in FIRST) or not any(k in t for k in SECOND):
+            p.append(f"classifier.templates must map primitives of {FIRST} and {SECOND} to "
+                     "hand courses")
+        else:
+            for k, v in t.items():
+                a = np.asarray(v, dtype=object)
+                if a.shape != (cfg.points, 6) or not all(is_real(x) for x in a.ravel()):
+                    p.append(f"classifier.templates.{k} must be cfg.points ({cfg.points}) x 6 "
+                             "finite numbers")
+        home = np.asarray(s.get("home", []), dtype=object)
+        if home.shape != (8,) or not all(is_real(x) for x in home.ravel()):
+            p.append("classifier.home must be 8 finite numbers")
+        return p
 
     @classmethod
     def from_state(cls, s: dict) -> PrimitiveClassifier:

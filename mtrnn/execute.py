@@ -11,15 +11,17 @@ from __future__ import annotations
 
 import multiprocessing as mp
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import torch
 
 from mtrnn.brain import Brain
 from mtrnn.threads import cores, torch_threads
-from robots.env import EnvConfig, Hoap3Env
+from robots.env import OFFSET_CM, EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
+from runio.cli import Parser, between, count, finite, guarded, nonnegative, shares
 from tpm.som import SOM
 
 #: Servo-lag lead of the arm target (`execute`). Measured: 25/45 and 24/45 successes over two
@@ -234,17 +236,17 @@ def format_table(table: dict[str, dict]) -> str:
 
 def main(argv: list[str] | None = None) -> None:
     """python -m mtrnn.execute [--checkpoint outputs/latest] : print the success table."""
-    import argparse
 
-    ap = argparse.ArgumentParser(prog="python -m mtrnn.execute", description=main.__doc__)
+    ap = Parser(prog="python -m mtrnn.execute", description=main.__doc__)
     ap.add_argument("--checkpoint", default="outputs/latest",
                     help="a run directory or its checkpoint (default outputs/latest)")
-    ap.add_argument("--actions", nargs="*", help="default: every learned action")
-    ap.add_argument("--offsets", nargs="*", type=float, default=[-2, -1, 0, 1, 2])
-    ap.add_argument("--trials", type=int, default=3)
-    ap.add_argument("--noise", type=float, default=NOISE)
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--lead", type=float, default=LEAD,
+    ap.add_argument("--actions", nargs="+", help="default: every learned action")
+    ap.add_argument("--offsets", nargs="+", type=between(*OFFSET_CM),
+                    default=[-2, -1, 0, 1, 2], help="object offsets (cm)")
+    ap.add_argument("--trials", type=count(1), default=3)
+    ap.add_argument("--noise", type=nonnegative, default=NOISE)
+    ap.add_argument("--seed", type=count(0), default=0)
+    ap.add_argument("--lead", type=finite, default=LEAD,
                     help="servo-lag lead on the arm target (0: P_hat as is, the paper's rule)")
     ap.add_argument("--decode", choices=DECODES, default=DECODE,
                     help="how the predicted P code becomes the arm target (default %(default)s;"
@@ -256,20 +258,26 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--replay", action="store_true",
                     help="instead of the table: replay each taught self sequence's posture as "
                          "arm targets, raw and through the P map (the bound on acting)")
-    ap.add_argument("--feedback", default=",".join(f"{v:g}" for v in FEEDBACK),
-                    help="share of the real P,Vd,Vv in the input (default %(default)s; 1,1,1: "
-                         "only the real sensors, the paper's; 0,0,0: imagery played on the arms)")
+    ap.add_argument("--feedback", type=shares(3), default=FEEDBACK,
+                    help="share of the real P,Vd,Vv in the input (default "
+                         f"{','.join(f'{v:g}' for v in FEEDBACK)}; 1,1,1: only the real "
+                         "sensors, the paper's; 0,0,0: imagery played on the arms)")
     a = ap.parse_args(argv)
-    from mtrnn.checkpoint import CheckpointError
+    guarded(ap.prog, lambda: _main(a, ap))
+
+
+def _main(a, ap) -> None:
     from mtrnn.plan_app import load_brain
-    try:
-        brain = load_brain(a.checkpoint)
-    except CheckpointError as e:
-        raise SystemExit(f"python -m mtrnn.execute: error: {e}") from None
-    fb = tuple(float(v) for v in a.feedback.split(","))
-    if feedback_problems("--feedback", fb):
-        ap.error(feedback_problems("--feedback", fb)[0])
+
+    brain = load_brain(a.checkpoint)
+    unknown = [x for x in a.actions or [] if x not in brain.actions]
+    if unknown:
+        ap.error(f"--actions: {', '.join(unknown)} not learned by {a.checkpoint} (learned: "
+                 f"{', '.join(brain.actions)})")
+    fb = a.feedback
     if a.figure:
+        if Path(a.figure).suffix.lower() != ".png" or not Path(a.figure).parent.is_dir():
+            ap.error(f"--figure: {a.figure!r} must be a .png in an existing folder")
         courses_figure(brain, a.actions or brain.actions, fb, a.lead, decode=a.decode).savefig(
             a.figure, dpi=100)
         print(f"wrote {a.figure}")

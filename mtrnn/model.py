@@ -68,18 +68,22 @@ class MTRNNConfig:
             if getattr(self, name) < 1:
                 problems.append(f"{name} must be >= 1 (Euler step of Eq 3), got "
                                 f"{getattr(self, name)}")
-        for name in ("n_fast", "n_slow"):
-            if getattr(self, name) < 1:
-                problems.append(f"{name} must be >= 1, got {getattr(self, name)}")
+        for name in ("n_fast", "n_slow", "n_is", "n_mode"):
+            if not 1 <= getattr(self, name) <= 4096:
+                problems.append(f"{name} must be in 1..4096, got {getattr(self, name)}")
         if self.n_is + self.n_mode > self.n_slow:
             problems.append("n_is + n_mode must fit in n_slow")
+        if self.init_scale < 0 or self.is_init <= 0:
+            problems.append(f"init_scale must be >= 0 and is_init > 0, got {self.init_scale}, "
+                            f"{self.is_init}")
         for c in self.connections:
             if len(c) != 2 or any(g not in GROUPS for g in c):
-                problems.append(f"connection {c} must be [target, source] with groups {GROUPS}")
+                problems.append(f"connections: {c} must be [target, source] with groups "
+                                f"{GROUPS}")
         if self.is_layout not in ("random", "corners"):
             problems.append(f"is_layout must be random or corners, got {self.is_layout!r}")
-        if any(n <= 0 for n in self.io_groups):
-            problems.append("io_groups must be positive sizes")
+        if not self.io_groups or any(not 1 <= n <= 10_000 for n in self.io_groups):
+            problems.append(f"io_groups must be sizes in 1..10000, got {list(self.io_groups)}")
         return problems
 
 

@@ -8,6 +8,7 @@ an 11 x 11 grid of starts. Writes summary.json and TensorBoard figures into the 
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,12 +17,15 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain
+from mtrnn.checkpoint import json_path
 from mtrnn.execute import DECODE, FEEDBACK, LEAD, decode_problems, execute, feedback_problems
 from mtrnn.figures import log_figure
 from mtrnn.model import MTRNNConfig
 from mtrnn.planner import PlannerConfig, goal_distance, goal_of, grid_starts, search
+from robots.env import OFFSET_CM, placement_problems
 from robots.goal import GoalConfig, goal_observation, reached
 from runio.atomic import write_json
+from runio.checks import is_int, nonfinite
 
 
 @dataclass
@@ -56,18 +60,48 @@ def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
     return Brain.load(p, expect=expect)[0]
 
 
-def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
+def validate(cfg: PlanApp) -> list[str]:
+    """Every problem of a planning config that can be seen without the checkpoint (checked
+    before Hydra makes a run directory, `conf_choice.check_overrides`, and by `run`)."""
+    problems = nonfinite(cfg)
+    if problems:
+        return problems
     problems = cfg.goal.validate() + cfg.planner.validate()
+    problems += [f"model.{p}" for p in cfg.model.validate()]
     problems += feedback_problems("feedback", cfg.feedback)
     problems += decode_problems("decode", cfg.decode)
-    if cfg.threads < 1:
-        problems.append(f"threads must be >= 1, got {cfg.threads}")
+    problems += placement_problems("offset_cm", [cfg.offset_cm], OFFSET_CM)
+    if not 2 <= cfg.iis.n <= 51:
+        problems.append(f"iis.n must be in 2..51 (an n x n grid of starts), got {cfg.iis.n}")
+    if not 0 <= cfg.lead <= 2:
+        problems.append(f"lead must be in [0, 2], got {cfg.lead}")
+    if not 1 <= cfg.threads <= 256:
+        problems.append(f"threads must be in 1..256, got {cfg.threads}")
+    js = json_path(cfg.checkpoint)
+    if not js.is_file():
+        problems.append(f"checkpoint {cfg.checkpoint!r}: no checkpoint there (train one with "
+                        "`python train.py`)")
+        return problems
+    try:   # the imagery's length, for planner.min_step, without loading the tensors
+        horizon = max(json.loads(js.read_text())["lengths"].values())
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return problems          # a malformed checkpoint: Brain.load says what is wrong
+    if is_int(horizon):
+        problems += [q for q in cfg.planner.validate(horizon) if "min_step" in q]
+    return problems
+
+
+def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
+    problems = validate(cfg)
     if problems:
         raise ValueError("; ".join(problems))
     t0 = time.perf_counter()
     run_dir = Path(run_dir)
     torch.set_num_threads(cfg.threads)
     brain = load_brain(cfg.checkpoint, expect=cfg.model)
+    problems = cfg.planner.validate(max(brain.lengths.values()))
+    if problems:
+        raise ValueError("; ".join(problems))
     obs = goal_observation(cfg.goal)
     goal = goal_of(obs, brain)
     res = search(brain, goal, cfg.planner)

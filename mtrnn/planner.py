@@ -31,6 +31,7 @@ import torch
 
 from mtrnn.brain import Brain
 from mtrnn.optimizers import SGD, Adam
+from runio.checks import nonfinite
 
 MODALITIES = ("P", "Vd", "Vv")
 
@@ -48,14 +49,16 @@ class PlannerConfig:
     steps: int = 0             # imagery length; 0: the longest learned action
     seed: int = 0
 
-    def validate(self) -> list[str]:
-        p = []
-        if self.starts < 1:
-            p.append(f"planner.starts must be >= 1, got {self.starts}")
-        if self.iterations < 0:
-            p.append(f"planner.iterations must be >= 0, got {self.iterations}")
-        if self.lr <= 0:
-            p.append(f"planner.lr must be > 0, got {self.lr}")
+    def validate(self, horizon: int | None = None) -> list[str]:
+        """Every problem, each naming its key; with `horizon` (the imagery's default length,
+        the longest learned action) also that the goal can be looked for within it."""
+        p = [f"planner.{q}" for q in nonfinite(self)]
+        if not 1 <= self.starts <= 4096:
+            p.append(f"planner.starts must be in 1..4096, got {self.starts}")
+        if not 0 <= self.iterations <= 100_000:
+            p.append(f"planner.iterations must be in 0..100000, got {self.iterations}")
+        if not 0 < self.lr <= 100:
+            p.append(f"planner.lr must be in (0, 100], got {self.lr}")
         if self.softmin < 0:
             p.append(f"planner.softmin must be >= 0, got {self.softmin}")
         if self.optim not in ("adam", "sgd"):
@@ -63,6 +66,23 @@ class PlannerConfig:
         bad = set(self.weights) - set(MODALITIES)
         if bad:
             p.append(f"planner.weights has unknown modalities {sorted(bad)}; known {MODALITIES}")
+        elif any(not w >= 0 for w in self.weights.values()) or not any(self.weights.values()):
+            p.append(f"planner.weights must be >= 0, one at least > 0, got {self.weights}")
+        if self.tolerance <= 0:
+            p.append(f"planner.tolerance must be > 0, got {self.tolerance}")
+        if self.steps < 0:
+            p.append(f"planner.steps must be >= 0 (0: the longest learned action), got "
+                     f"{self.steps}")
+        if self.steps > 1000:
+            p.append(f"planner.steps must be <= 1000, got {self.steps}")
+        if self.seed < 0:
+            p.append(f"planner.seed must be >= 0, got {self.seed}")
+        length = self.steps or horizon
+        if self.min_step < 0:
+            p.append(f"planner.min_step must be >= 0, got {self.min_step}")
+        elif length is not None and self.min_step >= length:
+            p.append(f"planner.min_step {self.min_step} must be below the imagery's "
+                     f"{length} steps" + ("" if self.steps else " (the longest learned action)"))
         return p
 
 
@@ -159,7 +179,7 @@ def search(brain: Brain, goal: dict[str, torch.Tensor], cfg: PlannerConfig,
            start_activations: np.ndarray | None = None) -> dict:
     """Search IS from many starts at once. Returns per start: initial and final IS (potentials
     and activations), min distance, step of min distance, label; and the distinct plans."""
-    problems = cfg.validate()
+    problems = cfg.validate(max(brain.lengths.values()))
     if problems:
         raise ValueError("; ".join(problems))
     t0 = time.perf_counter()
@@ -186,9 +206,12 @@ def search(brain: Brain, goal: dict[str, torch.Tensor], cfg: PlannerConfig,
         d = goal_distance(brain, torch.as_tensor(img["y_o"], dtype=dt), goal,
                           cfg.weights)[:, cfg.min_step:]
         best, t_star = d.min(1)
-    labels = [brain.classifier(P) for P in img["P"]]
     final = z.detach().cpu().numpy()
     dist = best.cpu().numpy()
+    if not np.isfinite(dist).all() or not np.isfinite(final).all():
+        raise ValueError("the search gave non-finite distances or initial states (lower "
+                         f"planner.lr, now {cfg.lr})")
+    labels = [brain.classifier(P) for P in img["P"]]
     out = {
         "start_activation": np.asarray(start_activations).tolist(),
         "is": final.tolist(),

@@ -24,6 +24,7 @@ from mtrnn.optimizers import Adam
 from mtrnn.planner import logit, random_starts
 from mtrnn.shards import ShardedBPTT
 from robots.demos import Demo
+from runio.cli import Parser, guarded
 
 
 @dataclass
@@ -71,20 +72,18 @@ def recognize(brain: Brain, demos: list[Demo], cfg: RecognizeConfig | None = Non
 
 
 def main(argv: list[str] | None = None) -> None:
-    import argparse
-
-    from mtrnn.plan_app import load_brain
-    from robots.demos import load_demos
-
-    ap = argparse.ArgumentParser(prog="python -m mtrnn.recognize")
+    ap = Parser(prog="python -m mtrnn.recognize")
     ap.add_argument("--checkpoint", default="outputs/latest")
     ap.add_argument("--demos", default="data/demos")
     a = ap.parse_args(argv)
-    from mtrnn.checkpoint import CheckpointError
-    try:
-        brain = load_brain(a.checkpoint)
-    except CheckpointError as e:
-        raise SystemExit(f"python -m mtrnn.recognize: error: {e}") from None
+    guarded(ap.prog, lambda: _main(a))
+
+
+def _main(a) -> None:
+    from mtrnn.plan_app import load_brain
+    from robots.demos import load_demos
+
+    brain = load_brain(a.checkpoint)
     demos = load_demos(a.demos, modes=("other",))
     r = recognize(brain, demos)
     for d, lab in zip(demos, r["labels"], strict=True):

@@ -8,9 +8,10 @@ Takes the newest run of each kind under outputs/: `*_train` (first training, RK 
 
 from __future__ import annotations
 
-import argparse
 import json
 from pathlib import Path
+
+from runio.cli import Parser, existing_dir, guarded
 
 PAPER = {
     "mse1": "0.000733 (12000 epochs, ~5 h)",
@@ -23,10 +24,20 @@ PAPER = {
 }
 
 
+def read_summary(path: Path) -> dict:
+    """A run's summary.json; one clear error naming it if it is not a JSON object."""
+    try:
+        s = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise ValueError(f"{path}: cannot be read as JSON ({e})") from e
+    if not isinstance(s, dict):
+        raise ValueError(f"{path}: not a run summary (a JSON object)")
+    return s
+
+
 def newest(outputs: Path, suffix: str) -> dict | None:
     runs = sorted(p for p in outputs.glob(f"*/*{suffix}") if (p / "summary.json").exists())
-    return json.loads((runs[-1] / "summary.json").read_text()) | {"_dir": str(runs[-1])} \
-        if runs else None
+    return read_summary(runs[-1] / "summary.json") | {"_dir": str(runs[-1])} if runs else None
 
 
 def _exec(s: dict, actions) -> str:
@@ -40,7 +51,7 @@ def report(outputs: Path) -> str:
     base = Path(second["init_from"]) / "summary.json" if second and second.get("init_from") \
         else None
     if base is not None and base.exists():     # the first training the imitation continued
-        first = json.loads(base.read_text()) | {"_dir": str(base.parent)}
+        first = read_summary(base) | {"_dir": str(base.parent)}
     plan = newest(outputs, "_plan_left")
     rows = [("quantity", "paper", "ours")]
 
@@ -75,9 +86,10 @@ def report(outputs: Path) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(prog="python -m mtrnn.report")
-    ap.add_argument("--outputs", default="outputs")
-    print(report(Path(ap.parse_args(argv).outputs)))
+    ap = Parser(prog="python -m mtrnn.report")
+    ap.add_argument("--outputs", type=existing_dir, default="outputs")
+    a = ap.parse_args(argv)
+    print(guarded(ap.prog, lambda: report(a.outputs)))
 
 
 if __name__ == "__main__":

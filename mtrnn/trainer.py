@@ -6,8 +6,9 @@ Eq 6, gradients of Eq 8-10; `mtrnn.bptt`, split over `loop.shards` processes by
 gradient descent (Eq 7, 10); the default Adam converges far faster (both, and the clip of the
 gradients' global norm, in `mtrnn.optimizers`). A loss that turns NaN/inf or grows past
 `diverge_factor` x its first value stops training with a clear error instead of writing
-garbage. The loop is deterministic, so a run resumed from a checkpoint ends with the same
-weights as one that never stopped.
+garbage: a checkpoint is written only once the loss of its weights has been computed and found
+finite, so the one on disk after a divergence is the last good one. The loop is deterministic,
+so a run resumed from a checkpoint ends with the same weights as one that never stopped.
 """
 
 from __future__ import annotations
@@ -205,15 +206,25 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
     t0 = time.perf_counter() - h["wall_s"]
     bar = tqdm(range(start_epoch, loop.epochs), initial=start_epoch, total=loop.epochs,
                desc="MTRNN", disable=not sys.stderr.isatty(), leave=False)
+    pending = None      # the epoch whose stepped weights await their own loss's check
+
+    def check(epoch: int, loss: float) -> None:
+        if not math.isfinite(loss) or loss > optim_cfg.diverge_factor * first_loss:
+            raise TrainingDiverged(
+                f"epoch {epoch}: loss {loss:.4g} (first {first_loss:.4g}) diverged; lower "
+                f"optim.lr (now {optim_cfg.lr}) or set optim.clip (now {optim_cfg.clip})")
+
     with ShardedBPTT(model, q, mask, batch.actions, mode, loop.shards) as bptt:
         for epoch in bar:
             loss, mse, grads = bptt(loop.open_ratio)
             if first_loss is None:
                 first_loss = loss
-            if not math.isfinite(loss) or loss > optim_cfg.diverge_factor * first_loss:
-                raise TrainingDiverged(
-                    f"epoch {epoch}: loss {loss:.4g} (first {first_loss:.4g}) diverged; lower "
-                    f"optim.lr (now {optim_cfg.lr}) or set optim.clip (now {optim_cfg.clip})")
+            check(epoch, loss)
+            # a checkpoint is written once its weights' loss is known to be finite, so the
+            # checkpoint on disk is never a diverged one
+            if pending is not None and on_checkpoint:
+                on_checkpoint(pending, opt, h)
+            pending = None
             # the weights that reached the target are kept: no step after it
             done = loop.stop_at_target and mse <= loop.target_mse
             if not done:
@@ -232,11 +243,16 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
             if on_log and (epoch % loop.log_every == 0 or epoch == loop.epochs - 1):
                 on_log(epoch, {"loss": loss, "mse": mse})
             bar.set_postfix(loss=f"{loss:.2f}", mse=f"{mse:.2e}", refresh=False)
-            if on_checkpoint and ((epoch + 1) % loop.checkpoint_every == 0
-                                  or epoch == loop.epochs - 1 or done):
-                on_checkpoint(epoch, opt, h)
             if done:
+                if on_checkpoint:
+                    on_checkpoint(epoch, opt, h)     # not stepped: its loss was checked
                 break
+            if (epoch + 1) % loop.checkpoint_every == 0 or epoch == loop.epochs - 1:
+                pending = epoch
+        if pending is not None:
+            check(pending + 1, bptt(loop.open_ratio)[0])   # the last step's weights
+            if on_checkpoint:
+                on_checkpoint(pending, opt, h)
     return h
 
 

@@ -7,8 +7,16 @@ MJCF's hash, the control rate and one entry per sequence. Files are loaded with
 `allow_pickle=False`; `load_demos` checks everything and raises one `DemoError` listing every
 problem, each naming its file.
 
-Writing is all-or-nothing: `write_demos` fills a temporary sibling folder, then swaps it in with
-two renames, so an interrupted recording leaves the previous `data/demos/` as it was.
+Writing is all-or-nothing: `write_demos` fills a temporary sibling folder, then swaps it in
+(`runio.atomic.replace_folder`: one atomic exchange on Linux and macOS), so an interrupted
+recording leaves the previous `data/demos/` as it was, and a reader never finds it missing. It
+refuses to replace a folder that is not a recording (one holding files its index.json does not
+name), so `--out` can't delete a user's files.
+
+Validation: every index entry's keys are typed (`file` a relative path inside the folder,
+`offset_cm` / `view_deg` finite numbers, `steps` an integer, `outcome_ok` true or false), no
+sequence appears twice, and each file's arrays are checked for shape, length, dtype, range,
+labels and NaN.
 """
 
 from __future__ import annotations
@@ -16,17 +24,18 @@ from __future__ import annotations
 import hashlib
 import io
 import json
-import os
 import shutil
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from robots.env import OFFSET_CM, VIEW_DEG
 from robots.model import CLASS_VALUES
 from robots.outcome import ACTIONS
+from runio.atomic import new_folder, recover_folder, replace_folder
+from runio.checks import is_int, is_real, show
 
 SCHEMA_VERSION = 1
 MODES = ("self", "other")
@@ -43,7 +52,8 @@ class DemoError(ValueError):
 
     def __init__(self, problems: list[str]):
         self.problems = problems
-        super().__init__(f"{len(problems)} problem(s) in the demonstrations:\n  "
+        super().__init__(problems[0] if len(problems) == 1 else
+                         f"{len(problems)} problems in the demonstrations:\n  "
                          + "\n  ".join(problems))
 
 
@@ -83,23 +93,47 @@ def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
     return buf.getvalue()
 
 
+class RecordError(ValueError):
+    """The recorder's output folder can't be used (it holds files that are not a recording)."""
+
+
+def replaceable_problems(out: Path | str) -> list[str]:
+    """Why `out` may not be replaced by a recording: it is a file, or a non-empty folder that
+    holds anything but an index.json and the files it names (a previous recording)."""
+    out = Path(out)
+    if not out.exists() and not out.is_symlink():
+        return []
+    if not out.is_dir():
+        return [f"{out} exists and is not a folder"]
+    names = {p.name for p in out.iterdir()}
+    if not names:
+        return []
+    try:
+        index = json.loads((out / "index.json").read_text())
+        ours = {"index.json"} | {e["file"] for e in index["sequences"]}
+    except (OSError, ValueError, KeyError, TypeError):
+        ours = set()          # no readable index: nothing in it is a recording's
+    extra = sorted(names - ours)
+    if extra:
+        shown = ", ".join(extra[:5]) + (f" and {len(extra) - 5} more" if len(extra) > 5 else "")
+        return [f"{out} holds files that are not part of a recording ({shown}); it is not "
+                "replaced (choose another folder, or move them)"]
+    return []
+
+
 def write_demos(out: Path | str, index: dict, files: dict[str, bytes]) -> None:
     """Write `files` and `index.json` into `out` all at once (see the module docstring)."""
     out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f"{out.name}.tmp-", dir=out.parent))
+    recover_folder(out)
+    problems = replaceable_problems(out)
+    if problems:
+        raise RecordError(problems[0])
+    tmp = new_folder(out)
     try:
         for name, data in files.items():
             (tmp / name).write_bytes(data)
         (tmp / "index.json").write_text(json.dumps(index, indent=1) + "\n")
-        for p in tmp.iterdir():
-            with open(p, "rb") as f:
-                os.fsync(f.fileno())
-        old = out.with_name(f"{out.name}.old-{os.getpid()}")
-        if out.exists():
-            os.rename(out, old)
-        os.rename(tmp, out)
-        shutil.rmtree(old, ignore_errors=True)
+        replace_folder(tmp, out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -108,19 +142,40 @@ def write_demos(out: Path | str, index: dict, files: dict[str, bytes]) -> None:
 def _read_index(root: Path) -> tuple[dict | None, list[str]]:
     path = root / "index.json"
     if not path.is_file():
-        return None, [f"{path}: missing (record with `python -m robots.record`)"]
+        hint = ("record with `python -m robots.record`" if not root.is_dir()
+                or not any(root.iterdir()) else "not a demonstration folder?")
+        return None, [f"{path}: missing ({hint})"]
     try:
         index = json.loads(path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as e:
         return None, [f"{path}: not valid JSON ({e})"]
+    except OSError as e:
+        return None, [f"{path}: cannot be read ({e.strerror})"]
     problems = []
     if not isinstance(index, dict):
         return None, [f"{path}: top level must be an object"]
-    if index.get("schema_version") != SCHEMA_VERSION:
-        problems.append(f"{path}: schema_version is {index.get('schema_version')!r}, "
-                        f"this code reads {SCHEMA_VERSION}")
+    v = index.get("schema_version")
+    if not (is_int(v) and v == SCHEMA_VERSION):
+        problems.append(f"{path}: schema_version is {show(v)}, this code reads {SCHEMA_VERSION}")
     if not isinstance(index.get("sequences"), list):
         problems.append(f"{path}: 'sequences' must be a list")
+    elif not index["sequences"]:
+        problems.append(f"{path}: 'sequences' is empty (no demonstrations)")
+    nq = index.get("nq")
+    if "nq" in index and not (is_int(nq) and 0 < nq <= 1000):
+        problems.append(f"{path}: 'nq' must be an integer in 1..1000, got {show(nq)}")
+    if "mjcf_sha256" in index and not _is_sha(index["mjcf_sha256"]):
+        problems.append(f"{path}: 'mjcf_sha256' must be 64 hex digits, got "
+                        f"{show(index['mjcf_sha256'])}")
+    arrays = index.get("arrays", {})
+    if not isinstance(arrays, dict):
+        problems.append(f"{path}: 'arrays' must map array names to descriptions")
+    else:
+        problems += [f"{path}: arrays.{k} must be a description (a string), got {show(v)}"
+                     for k, v in arrays.items() if not isinstance(v, str)]
+    hz = index.get("control_hz")
+    if "control_hz" in index and not (is_real(hz) and 0 < hz <= 1000):
+        problems.append(f"{path}: 'control_hz' must be a number in (0, 1000], got {show(hz)}")
     return index, problems
 
 
@@ -129,6 +184,8 @@ def check_arrays(where: str, arrays: dict[str, np.ndarray], nq: int | None = Non
     problems = []
     problems += [f"{where}: missing array '{n}'" for n in ARRAY_SHAPES if n not in arrays]
     T = len(arrays["P"]) if "P" in arrays and arrays["P"].ndim >= 1 else None
+    if T is not None and not 2 <= T <= MAX_STEPS:
+        return problems + [f"{where}: {T} steps, expected 2..{MAX_STEPS}"]
     for name, arr in arrays.items():
         if name not in ARRAY_SHAPES:
             continue
@@ -141,7 +198,12 @@ def check_arrays(where: str, arrays: dict[str, np.ndarray], nq: int | None = Non
             continue
         if T is not None and len(arr) != T:
             problems.append(f"{where}: '{name}' has {len(arr)} steps, 'P' has {T}")
+            continue
         if name == "labels":
+            if arr.dtype.kind != "U":
+                problems.append(f"{where}: 'labels' has dtype {arr.dtype}, expected strings "
+                                f"{LABELS}")
+                continue
             bad = sorted(set(arr.tolist()) - set(LABELS))
             if bad:
                 problems.append(f"{where}: unknown primitive labels {bad} (known: {LABELS})")
@@ -150,16 +212,14 @@ def check_arrays(where: str, arrays: dict[str, np.ndarray], nq: int | None = Non
             problems.append(f"{where}: '{name}' has dtype {arr.dtype}, expected float")
             continue
         if not np.isfinite(arr).all():
-            bad = np.argwhere(~np.isfinite(arr))[0]
-            problems.append(f"{where}: '{name}' has NaN/inf (first at index {tuple(bad)})")
+            bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
+            problems.append(f"{where}: '{name}' has NaN/inf (first at index {bad})")
             continue
         if name in ("P", "Vd", "target") and (arr.min() < 0 or arr.max() > 1):
             problems.append(f"{where}: '{name}' outside [0, 1] (min {arr.min():.3g}, "
                             f"max {arr.max():.3g})")
         if name == "Vv" and not np.isin(arr, CLASS_VALUES).all():
             problems.append(f"{where}: 'Vv' holds values other than {CLASS_VALUES.tolist()}")
-    if T is not None and not 2 <= T <= MAX_STEPS:
-        problems.append(f"{where}: {T} steps, expected 2..{MAX_STEPS}")
     return problems
 
 
@@ -168,33 +228,69 @@ def load_npz(path: Path) -> dict[str, np.ndarray]:
         return {k: z[k] for k in z.files}
 
 
-def _check_entry(where: str, e: dict) -> list[str]:
+def _is_sha(v) -> bool:
+    return isinstance(v, str) and len(v) == 64 and all(c in "0123456789abcdef" for c in v)
+
+
+#: index entry key -> (check, what it must be); `outcome` and `sha256` are optional
+ENTRY_TYPES = {
+    "file": (lambda v: isinstance(v, str) and v.endswith(".npz"), "a file name ending in .npz"),
+    "action": (lambda v: v in ACTIONS, f"one of {', '.join(ACTIONS)}"),
+    "mode": (lambda v: v in MODES, f"one of {', '.join(MODES)}"),
+    "offset_cm": (lambda v: is_real(v) and OFFSET_CM[0] <= v <= OFFSET_CM[1],
+                  f"a number in [{OFFSET_CM[0]:g}, {OFFSET_CM[1]:g}]"),
+    "view_deg": (lambda v: is_real(v) and VIEW_DEG[0] <= v <= VIEW_DEG[1],
+                 f"a number in [{VIEW_DEG[0]:g}, {VIEW_DEG[1]:g}]"),
+    "steps": (lambda v: is_int(v) and 2 <= v <= MAX_STEPS, f"an integer in 2..{MAX_STEPS}"),
+    "outcome_ok": (lambda v: isinstance(v, bool), "true or false"),
+    "outcome": (lambda v: isinstance(v, str), "a string"),
+    "sha256": (lambda v: _is_sha(v), "64 hex digits"),
+}
+
+
+def _check_entry(root: Path, where: str, e: dict) -> list[str]:
     problems = [f"{where}: missing key '{k}'" for k in ENTRY_KEYS if k not in e]
-    if "action" in e and e["action"] not in ACTIONS:
-        problems.append(f"{where}: unknown action {e['action']!r} (known: {', '.join(ACTIONS)})")
-    if "mode" in e and e["mode"] not in MODES:
-        problems.append(f"{where}: unknown mode {e['mode']!r} (known: {', '.join(MODES)})")
+    for k, v in e.items():
+        if k in ENTRY_TYPES and not ENTRY_TYPES[k][0](v):
+            problems.append(f"{where}: '{k}' must be {ENTRY_TYPES[k][1]}, got {show(v)}")
+    f = e.get("file")
+    if isinstance(f, str) and f.endswith(".npz"):
+        p = Path(f)       # by name, not resolved: a file may be a link to elsewhere
+        if p.is_absolute() or ".." in p.parts:
+            problems.append(f"{where}: 'file' {f!r} points outside the data folder {root}")
     return problems
 
 
 def load_demos(root: Path | str = "data/demos", actions: tuple[str, ...] | None = None,
                modes: tuple[str, ...] | None = None) -> list[Demo]:
-    """Load and validate every sequence in `root` (optionally only some actions / modes)."""
+    """Load and validate every sequence in `root` (optionally only some actions / modes; a
+    selection that leaves none is an error too)."""
     root = Path(root)
     index, problems = _read_index(root)
     if index is None or problems:
         raise DemoError(problems)
     nq = index.get("nq")
-    demos = []
+    demos, seen_files, seen_keys = [], {}, {}
     for i, e in enumerate(index["sequences"]):
         if not isinstance(e, dict):
             problems.append(f"{root / 'index.json'}: sequences[{i}] is not an object")
             continue
-        where = str(root / str(e.get("file", f"sequences[{i}]")))
-        entry_problems = _check_entry(where, e)
+        f = e.get("file")
+        where = str(root / f) if isinstance(f, str) else f"{root / 'index.json'} sequences[{i}]"
+        entry_problems = _check_entry(root, where, e)
         problems += entry_problems
         if entry_problems:
             continue
+        key = (e["action"], e["mode"], float(e["offset_cm"]), float(e["view_deg"]))
+        for seen, k, what in ((seen_files, e["file"], "'file'"),
+                              (seen_keys, key, "'action', 'mode', 'offset_cm' and 'view_deg'")):
+            if k in seen:          # one problem per repeated entry
+                problems.append(f"{where}: sequences[{i}] repeats the {what} of sequences"
+                                f"[{seen[k]}] ({e['action']} {e['mode']} offset "
+                                f"{e['offset_cm']:g} cm view {e['view_deg']:g} deg)")
+                break
+        seen_files.setdefault(e["file"], i)
+        seen_keys.setdefault(key, i)
         if actions is not None and e["action"] not in actions:
             continue
         if modes is not None and e["mode"] not in modes:
@@ -219,7 +315,10 @@ def load_demos(root: Path | str = "data/demos", actions: tuple[str, ...] | None 
         if not p:
             demos.append(Demo(file=e["file"], action=e["action"], mode=e["mode"],
                               offset_cm=float(e["offset_cm"]), view_deg=float(e["view_deg"]),
-                              outcome_ok=bool(e["outcome_ok"]), arrays=arrays))
+                              outcome_ok=e["outcome_ok"], arrays=arrays))
+    if not problems and not demos:
+        problems.append(f"{root}: no sequences of actions {list(actions or ACTIONS)} in modes "
+                        f"{list(modes or MODES)}")
     if problems:
         raise DemoError(problems)
     return demos

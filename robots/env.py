@@ -48,6 +48,7 @@ from robots.model import (
 )
 from robots.neck import NeckPID, NeckPIDConfig
 from robots.retina import RayRetina
+from runio.checks import is_real, show
 
 MODES = ("self", "other")
 #: Block centre at offset 0 (m, world), 1.7 cm left of the midline. HOAP-3's shoulder roll cannot
@@ -57,6 +58,21 @@ MODES = ("self", "other")
 #: once, as the block body's `pos` in scene.xml (its `home` keyframe must agree; tests check it).
 BLOCK_HOME = np.array([float(v) for v in ET.parse(SCENE_XML).find(
     f".//body[@name='{BLOCK_BODY}']").get("pos").split()])
+#: Object offsets (cm along the bench) and demonstrator views (deg) a reset accepts: the block
+#: stays on the bench and in the retina's view (the teacher is swept over +-3 cm, +-25 deg).
+OFFSET_CM = (-6.0, 6.0)
+VIEW_DEG = (-45.0, 45.0)
+
+
+def placement_problems(name: str, values, bounds: tuple[float, float]) -> list[str]:
+    """The config check of offsets or views: finite numbers within `bounds`."""
+    bad = [v for v in values if not (is_real(v) and bounds[0] <= v <= bounds[1])]
+    if bad:
+        return [f"{name} must be numbers in [{bounds[0]:g}, {bounds[1]:g}], got "
+                f"{', '.join(map(show, bad))}"]
+    return []
+
+
 #: Where the demonstrator's glove rests (demonstrator frame: x toward its torso, z up from bench).
 GLOVE_PARK = np.array([0.27, 0.17, 0.12])
 
@@ -139,6 +155,10 @@ class Hoap3Env:
               seed: int | None = None) -> Observation:
         if mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+        problems = placement_problems("offset_cm", [offset_cm], OFFSET_CM) + \
+            placement_problems("view_deg", [view_deg], VIEW_DEG)
+        if problems:
+            raise ValueError("; ".join(problems))
         m, d = self.model, self.data
         self.mode, self.offset_cm, self.view_deg = mode, float(offset_cm), float(view_deg)
         self.rng = np.random.default_rng(self.cfg.seed if seed is None else seed)

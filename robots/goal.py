@@ -17,6 +17,7 @@ import numpy as np
 
 from robots.env import BLOCK_HOME, Hoap3Env, Observation, _quat_mul
 from robots.outcome import Outcome
+from runio.checks import is_real
 
 
 @dataclass
@@ -35,16 +36,26 @@ class GoalConfig:
     def validate(self) -> list[str]:
         p = []
         if not -0.1 <= self.block_y <= 0.12 or not 0.05 <= self.block_x <= 0.25:
-            p.append(f"goal {self.name}: block ({self.block_x}, {self.block_y}) is off the "
-                     "bench (x in [0.05, 0.25], y in [-0.1, 0.12])")
-        if self.block_lift < 0:
-            p.append(f"goal {self.name}: block_lift must be >= 0, got {self.block_lift}")
-        if self.settle_steps < 1:
-            p.append(f"goal {self.name}: settle_steps must be >= 1")
+            p.append(f"goal {self.name}: block_x, block_y ({self.block_x}, {self.block_y}) is "
+                     "off the bench (x in [0.05, 0.25], y in [-0.1, 0.12] m)")
+        if not 0 <= self.block_lift <= 0.2:
+            p.append(f"goal {self.name}: block_lift must be in [0, 0.2] m, got "
+                     f"{self.block_lift}")
+        if not 1 <= self.settle_steps <= 1000:
+            p.append(f"goal {self.name}: settle_steps must be in 1..1000, got "
+                     f"{self.settle_steps}")
         bad = set(self.success) - {"second", "first", "min_y", "max_y"}
         if bad:
             p.append(f"goal {self.name}: unknown success keys {sorted(bad)}; "
                      "known: first, second, min_y, max_y")
+        for k, allowed in (("first", ("R", "U")), ("second", ("K", "L"))):
+            if k in self.success and self.success[k] not in allowed:
+                p.append(f"goal {self.name}: success.{k} must be one of {', '.join(allowed)}, "
+                         f"got {self.success[k]!r}")
+        for k in ("min_y", "max_y"):
+            if k in self.success and not is_real(self.success[k]):
+                p.append(f"goal {self.name}: success.{k} must be a number (m), got "
+                         f"{self.success[k]!r}")
         return p
 
 

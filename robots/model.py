@@ -50,6 +50,17 @@ def mjcf_sha256() -> str:
     return h.hexdigest()
 
 
+def quiet_log_file() -> None:
+    """MuJoCo's warnings to the console only: by default it also appends them to a
+    MUJOCO_LOG.TXT in the working directory (a user's repo or data folder)."""
+    log = getattr(mujoco, "MjLogConfig", None)     # mujoco >= 4
+    if log is not None:
+        c = log.get()
+        if c.logto_file:
+            c.logto_file = False
+            c.set()
+
+
 @dataclass(frozen=True)
 class SceneModel:
     """An `mujoco.MjModel` of the scene plus the index maps of the parts we read and drive."""
@@ -58,6 +69,7 @@ class SceneModel:
 
     @classmethod
     def load(cls, path: Path | str = SCENE_XML) -> SceneModel:
+        quiet_log_file()
         return cls(mujoco.MjModel.from_xml_path(str(path)))
 
     def _jid(self, name: str) -> int:

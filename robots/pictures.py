@@ -10,12 +10,13 @@ primitive, the middle of the second and the end. The retina row shows what the n
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 from pathlib import Path
 
 import numpy as np
+
+from runio.cli import Parser, existing_dir, guarded
 
 CLASS_RGB = np.array([[0.55, 0.55, 0.55], [0.1, 0.8, 0.15], [0.1, 0.2, 0.9], [0.9, 0.1, 0.1]])
 DEFAULT_OUT = Path(__file__).resolve().parent.parent / "docs" / "img"
@@ -105,8 +106,8 @@ def overview(scene, path: Path) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--demos", type=Path, default=Path("data/demos"))
+    ap = Parser(prog="python -m robots.pictures", description=__doc__.splitlines()[0])
+    ap.add_argument("--demos", type=existing_dir, default=Path("data/demos"))
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
     args = ap.parse_args(argv)
     os.environ.setdefault("MUJOCO_GL", "egl")
@@ -114,8 +115,8 @@ def main(argv: list[str] | None = None) -> int:
     from robots.model import SceneModel
 
     scene = SceneModel.load()
-    demos = load_demos(args.demos)
-    args.out.mkdir(parents=True, exist_ok=True)
+    demos = guarded(ap.prog, lambda: load_demos(args.demos))
+    guarded(ap.prog, lambda: args.out.mkdir(parents=True, exist_ok=True))
     try:
         overview(scene, args.out / "scene.png")
     except Exception as e:  # no OpenGL: say so in one line instead of a driver traceback

@@ -5,23 +5,26 @@
 
 The set is Arie et al. (2011) Sec 3.1's: the robot's own RK, RL, UK, UL at object offsets -2, 0,
 +2 cm, and the demonstrator's at views 0, +15, -15 deg (RL is recorded in self mode too, as the
-reference for judging imitation; training leaves it out). Recording is deterministic (same files,
-byte for byte) and all-or-nothing (see `robots.demos.write_demos`).
+reference for judging imitation; training leaves it out). Recording is deterministic: on one
+machine the files are the same byte for byte; across CPUs MuJoCo's floats may differ in the last
+bits (measured: ~1e-9 in P, ~1e-6 in the block pose), which `tests/test_demos.py` allows for with
+a stated tolerance. It is all-or-nothing, and `--out` never replaces a folder that holds anything
+but a previous recording (see `robots.demos.write_demos`).
 """
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
 
-from robots.demos import SCHEMA_VERSION, npz_bytes, write_demos
+from robots.demos import SCHEMA_VERSION, RecordError, npz_bytes, replaceable_problems, write_demos
 from robots.model import mjcf_sha256
 from robots.outcome import ACTIONS, judge
 from robots.teacher import Teacher
+from runio.cli import Parser, guarded
 
 OFFSETS_CM = (-2.0, 0.0, 2.0)
 VIEWS_DEG = (0.0, 15.0, -15.0)
@@ -48,6 +51,9 @@ def record(out: Path | str = DEFAULT_OUT, on_sequence: Callable[[int, dict], Non
     `on_sequence(i, entry)` is called after each sequence is recorded (before anything is
     written); an exception raised there aborts the recording and leaves `out` untouched.
     """
+    problems = replaceable_problems(out)
+    if problems:             # before the recording's seconds are spent
+        raise RecordError(problems[0])
     teacher = Teacher()
     files, entries = {}, []
     t0 = time.perf_counter()
@@ -91,11 +97,11 @@ def record(out: Path | str = DEFAULT_OUT, on_sequence: Callable[[int, dict], Non
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = Parser(prog="python -m robots.record", description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)
-    index = record(args.out, verbose=not args.quiet)
+    index = guarded(ap.prog, lambda: record(args.out, verbose=not args.quiet))
     return 0 if all(e["outcome_ok"] for e in index["sequences"]) else 1
 
 

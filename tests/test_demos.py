@@ -36,14 +36,38 @@ def recorded(tmp_path_factory):
     return out
 
 
+#: How far a new recording may be from the shipped files. MuJoCo's floats differ in the last
+#: bits across CPUs (seen: ~8e-10 in P, ~8e-7 in the block pose), and contacts can grow such a
+#: difference, so floats are compared within these absolute tolerances (scaled units for P, Vd,
+#: target; metres and quaternion components for block, qpos), and a retina cell may flip where a
+#: ray grazes an edge: at most `VV_CELLS` of all cells. On one machine recordings are identical.
+TOL = {"P": 1e-5, "Vd": 1e-5, "target": 1e-5, "block": 1e-4, "qpos": 1e-4}
+VV_CELLS = 0.001
+
+
 def test_recording_is_deterministic_and_matches_shipped(recorded, tmp_path):
     again = tmp_path / "again"
     record(again, verbose=False)
-    for a, b in [(recorded, again), (recorded, DEMOS)]:
-        for d1, d2 in zip(load_demos(a), load_demos(b), strict=True):
-            for k in d1.arrays:
-                np.testing.assert_array_equal(d1.arrays[k], d2.arrays[k], err_msg=d1.file)
+    for d1, d2 in zip(load_demos(recorded), load_demos(again), strict=True):   # same machine
+        for k in d1.arrays:
+            np.testing.assert_array_equal(d1.arrays[k], d2.arrays[k], err_msg=d1.file)
     assert (recorded / "index.json").read_text() == (again / "index.json").read_text()
+    flipped = cells = 0
+    for d1, d2 in zip(load_demos(recorded), load_demos(DEMOS), strict=True):   # any machine
+        assert d1.file == d2.file and d1.steps == d2.steps
+        np.testing.assert_array_equal(d1.labels, d2.labels, err_msg=d1.file)
+        for k, tol in TOL.items():
+            np.testing.assert_allclose(d1.arrays[k], d2.arrays[k], rtol=0, atol=tol,
+                                       err_msg=f"{d1.file} {k}")
+        flipped += int((d1.Vv != d2.Vv).sum())
+        cells += d1.Vv.size
+    assert flipped <= VV_CELLS * cells, f"{flipped} of {cells} retina cells differ"
+    new, shipped = (json.loads((p / "index.json").read_text()) for p in (recorded, DEMOS))
+    for e1, e2 in zip(new["sequences"], shipped["sequences"], strict=True):
+        assert {k: v for k, v in e1.items() if k != "sha256"} == \
+            {k: v for k, v in e2.items() if k != "sha256"}
+    assert {k: v for k, v in new.items() if k != "sequences"} == \
+        {k: v for k, v in shipped.items() if k != "sequences"}
 
 
 def test_interrupted_recording_leaves_previous_data(recorded, tmp_path):
@@ -104,8 +128,10 @@ def _index_edit(root: Path, edit) -> None:
 
 @pytest.mark.parametrize("edit,message", [
     (lambda i: i.update(schema_version=99), "schema_version is 99"),
-    (lambda i: i["sequences"][1].update(action="RX"), "unknown action 'RX'"),
-    (lambda i: i["sequences"][1].update(mode="both"), "unknown mode 'both'"),
+    (lambda i: i["sequences"][1].update(action="RX"), "'action' must be one of RK, RL, UK, UL, "
+                                                      "got 'RX'"),
+    (lambda i: i["sequences"][1].update(mode="both"), "'mode' must be one of self, other, got "
+                                                      "'both'"),
     (lambda i: i["sequences"][1].pop("steps"), "missing key 'steps'"),
 ])
 def test_malformed_index_gets_one_clear_error(recorded, tmp_path, edit, message):

@@ -99,7 +99,8 @@ def test_lanes_give_the_one_lane_numbers():
     one = bptt.run(w, d, 0.7, lanes=1)
     for lanes in (2, 3):
         got = bptt.run(w, d, 0.7, lanes=lanes)
-        assert got.sq_err == pytest.approx(one.sq_err, rel=1e-9)
+        # float32 sums: one part in 1e9 on the measured kernels, float32 precision elsewhere
+        assert got.sq_err == pytest.approx(one.sq_err, rel=1e-9 if exact else 1e-6)
         for n, g in one.grads.items():
             if exact:
                 assert np.array_equal(got.grads[n], g), n

@@ -84,7 +84,7 @@ def test_corrupt_checkpoint_is_refused_and_kept(first_run, tmp_path):
 
     d = tmp_path / "c"
     shutil.copytree(run_dir, d)
-    st = d / "checkpoint.safetensors"
+    st = d / json.loads((d / "checkpoint.json").read_text())["safetensors"]
     st.write_bytes(st.read_bytes()[:1000])
     before = st.read_bytes()
     with pytest.raises(CheckpointError, match="truncated or corrupt"):
@@ -102,8 +102,9 @@ def test_other_model_size_is_refused(first_run):
 
 
 def test_bad_values_fail_before_training(tmp_path):
-    with pytest.raises(ValueError, match="optim.lr must be > 0.*unknown actions.*eval.feedback"
-                                         ".*eval.decode must be one of inverse, mean, got 'max'"):
+    with pytest.raises(ValueError, match=r"optim.lr must be in \(0, 10\].*unknown actions"
+                                         r".*eval.feedback.*eval.decode must be one of "
+                                         "inverse, mean, got 'max'"):
         cfg = quick()
         cfg.optim.lr = -1
         cfg.data.actions = ["RK", "ZZ"]
@@ -116,7 +117,7 @@ def test_bad_values_fail_before_training(tmp_path):
 @pytest.mark.parametrize("arg,needle", [("lopp.epochs=3", "lopp"),
                                         ("loop.epochs=many", "loop.epochs"),
                                         ("optim=adamw", "adam sgd"),
-                                        ("model.n_fast=0", "n_fast must be >= 1"),
+                                        ("model.n_fast=0", "n_fast must be in 1..4096"),
                                         ("model.is_layout=grid",
                                          "is_layout must be random or corners"),
                                         ("loop.shards=0", "loop.shards must be >= 1")])

@@ -36,6 +36,26 @@ class SOMConfig:
     radius_end: float = 0.5
     seed: int = 0
 
+    def validate(self, where: str = "som") -> list[str]:
+        p = []
+        if self.rows < 1 or self.cols < 1 or self.rows * self.cols < 2:
+            p.append(f"{where}: rows x cols must be at least 2 units, got {self.rows} x "
+                     f"{self.cols}")
+        if self.rows * self.cols > 10_000:
+            p.append(f"{where}: rows x cols {self.rows * self.cols} exceeds 10000 units")
+        if not self.sigma > 0:
+            p.append(f"{where}.sigma must be > 0, got {self.sigma}")
+        if not 1 <= self.epochs <= 10_000:
+            p.append(f"{where}.epochs must be in 1..10000, got {self.epochs}")
+        start = self.radius_start if self.radius_start is not None else \
+            max(self.rows, self.cols) / 2
+        if not 0 < self.radius_end <= start:
+            p.append(f"{where}: radius_end must be in (0, radius_start] (radius_start "
+                     f"{start:g}), got {self.radius_end}")
+        if self.seed < 0:
+            p.append(f"{where}.seed must be >= 0, got {self.seed}")
+        return p
+
 
 class SOM(torch.nn.Module):
     """A trained map: reference vectors `ref` (rows*cols, dim) are a frozen buffer."""
