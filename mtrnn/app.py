@@ -64,7 +64,9 @@ class EvalConfig:
     offsets: list[float] = field(default_factory=lambda: [-2.0, -1.0, 0.0, 1.0, 2.0])
     trials: int = 3
     noise: float = NOISE     # sensor and actuator noise of the trials (mtrnn.execute)
-    recognize: bool = True   # IS inference on the demonstrator's sequences of learned actions
+    # name every demonstrator sequence by the intention evidence (mtrnn.evidence); the
+    # unlearned actions' count as right when called novel
+    recognize: bool = True
     lead: float = LEAD       # servo-lag lead of executed arm targets (mtrnn.execute; 0: none)
     # share of the real P, Vd, Vv codes in the input while acting (mtrnn.execute.FEEDBACK)
     feedback: list[float] = field(default_factory=lambda: list(FEEDBACK))
@@ -363,14 +365,15 @@ def _inspect(brain: Brain, demos, ev: EvalConfig, writer, run_dir, log, step: in
     emb = torch.stack([brain.is_of(d.action) for d in demos]).float()
     writer.add_embedding(emb, metadata=[f"{d.action} {d.mode}" for d in demos], tag="IS",
                          global_step=step)
-    others = [d for d in demos if d.mode == "other" and d.action in brain.actions]
+    others = [d for d in demos if d.mode == "other"]
     if ev.recognize and others:
         from mtrnn.recognize import recognize
         r = recognize(brain, others)
         out["recognition"] = {"accuracy": r["accuracy"], "labels": r["labels"],
-                              "truth": r["truth"], "wall_s": r["wall_s"]}
-        log(f"recognition by IS inference: {100 * r['accuracy']:.0f}% of {len(others)} "
-            f"demonstrator sequences ({r['wall_s']:.1f} s)")
+                              "truth": r["truth"], "switch_gain": r["switch_gain"],
+                              "method": r["method"], "wall_s": r["wall_s"]}
+        log(f"recognition by the intention evidence: {100 * r['accuracy']:.0f}% of "
+            f"{len(others)} demonstrator sequences ({r['wall_s']:.1f} s)")
     return out
 
 

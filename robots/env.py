@@ -47,7 +47,7 @@ from robots.model import (
     unscale,
 )
 from robots.neck import NeckPID, NeckPIDConfig
-from robots.retina import RayRetina
+from robots.retina import VISUAL_GROUP, RayRetina
 from runio.checks import is_real, show
 
 MODES = ("self", "other")
@@ -71,6 +71,12 @@ def placement_problems(name: str, values, bounds: tuple[float, float]) -> list[s
         return [f"{name} must be numbers in [{bounds[0]:g}, {bounds[1]:g}], got "
                 f"{', '.join(map(show, bad))}"]
     return []
+
+
+#: The visual geoms `Hoap3Env.occlude` hides from the retina, and the geom group they go to
+#: meanwhile (one no camera or ray includes).
+OCCLUDABLE = ("block_blue", "block_red", "glove_visual")
+OCCLUDED_GROUP = 5
 
 
 #: Where the demonstrator's glove rests (demonstrator frame: x toward its torso, z up from bench).
@@ -137,6 +143,7 @@ class Hoap3Env:
         self._block_geom = sid(mujoco.mjtObj.mjOBJ_GEOM, BLOCK_GEOM)
         self._hand_geoms = [sid(mujoco.mjtObj.mjOBJ_GEOM, g) for g in HAND_GEOMS]
         self._glove_geom = sid(mujoco.mjtObj.mjOBJ_GEOM, GLOVE_GEOM)
+        self._occludable = [sid(mujoco.mjtObj.mjOBJ_GEOM, g) for g in OCCLUDABLE]
         self._grasp = sid(mujoco.mjtObj.mjOBJ_EQUALITY, "grasp")
         self._glove_grasp = sid(mujoco.mjtObj.mjOBJ_EQUALITY, "glove_grasp")
         self._demo_body = sid(mujoco.mjtObj.mjOBJ_BODY, "demonstrator")
@@ -160,6 +167,7 @@ class Hoap3Env:
         if problems:
             raise ValueError("; ".join(problems))
         m, d = self.model, self.data
+        self.occlude(False)
         self.mode, self.offset_cm, self.view_deg = mode, float(offset_cm), float(view_deg)
         self.rng = np.random.default_rng(self.cfg.seed if seed is None else seed)
         mujoco.mj_resetDataKeyframe(m, d, m.key("home").id)
@@ -232,6 +240,25 @@ class Hoap3Env:
     def _track(self) -> None:
         self._classes = self.retina.classes(self.data)
         self.data.ctrl[self.scene.neck_act] = self.neck.update(self._classes)
+
+    def hand_over(self) -> Observation:
+        """The demonstrator's turn ends and the robot's begins, the block left where it is:
+        the glove lets go and is parked (as in "self" mode), and from now on the robot's arm
+        targets are accepted. Returns the observation after one control step."""
+        if self.mode != "other":
+            raise ValueError("hand_over: the demonstrator is not acting ('self' mode already)")
+        self._set_glove_grip(False)
+        self.data.mocap_pos[self._mocap] = self.glove_world(GLOVE_PARK)
+        self.mode = "self"                  # the arms hold their home target meanwhile
+        return self.step()
+
+    def occlude(self, hidden: bool) -> None:
+        """Hide the block and the demonstrator's glove from the retina (or show them again): the
+        rays pass through them to what lies behind, so the cells they covered read the
+        background class, as behind a screen of that class. The physics is unchanged."""
+        group = OCCLUDED_GROUP if hidden else VISUAL_GROUP
+        for g in self._occludable:
+            self.model.geom_group[g] = group
 
     # -- grasps ---------------------------------------------------------------------------
     def _distance(self, g1: int, g2: int, cap: float = 0.05) -> float:

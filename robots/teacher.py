@@ -245,9 +245,14 @@ class Teacher:
                 ep.add(env, env.step(q), seg.primitive)
 
     def _demo(self, segs: list[Segment], ep: Episode) -> None:
-        env = self.env
         for seg in segs:
-            p0 = env.glove_target.copy()
-            for s in min_jerk(seg.steps):
-                obs = env.step(glove_target=p0 + s * (seg.right - p0), glove_grip=seg.grip)
-                ep.add(env, obs, seg.primitive)
+            for obs in demo_segment(self.env, seg):
+                ep.add(self.env, obs, seg.primitive)
+
+
+def demo_segment(env: Hoap3Env, seg: Segment):
+    """The demonstrator's glove along one segment, a control step at a time (minimum jerk from
+    where it is); yields each step's observation."""
+    p0 = env.glove_target.copy()
+    for s in min_jerk(seg.steps):
+        yield env.step(glove_target=p0 + s * (seg.right - p0), glove_grip=seg.grip)

@@ -1,11 +1,15 @@
-"""Regenerate tests/data/regression/checkpoint.{safetensors,json}, the small committed model
-behind tests/test_regression.py.
+"""Regenerate the small committed models the tests use: tests/data/regression/checkpoint.*
+(the first model, behind tests/test_regression.py) and tests/data/imitation/checkpoint.* (the
+same continued with the demonstrator's RL, behind the recognition and bench-scenario tests).
 
-    python tests/make_regression_checkpoint.py
+    python tests/make_regression_checkpoint.py              # both
+    python tests/make_regression_checkpoint.py imitation    # only the second, from the first
 
 Runs `python train.py` on the shipped defaults (skipping the simulator evaluation) into a
 temporary run directory and exports the trained weights without the optimizer state. Rerun it
-whenever data/demos/ or the model changes, then rerun tests/test_regression.py.
+whenever data/demos/ or the model changes, then rerun the tests. The float sums, and so the
+models, depend on the machine's BLAS (see README): the committed first model was made on an
+Intel (SkylakeX OpenBLAS) VM, the imitation model from it on an AMD (Haswell OpenBLAS) one.
 """
 
 from __future__ import annotations
@@ -21,17 +25,27 @@ sys.path.insert(0, str(ROOT))
 from mtrnn.brain import Brain  # noqa: E402
 
 DEST = ROOT / "tests" / "data" / "regression" / "checkpoint"
+IMITATION = ROOT / "tests" / "data" / "imitation" / "checkpoint"
+
+
+def make(dest: Path, args: list[str], made_by: str) -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run([sys.executable, str(ROOT / "train.py"), *args, "eval.execute=false",
+                        f"data.root={ROOT}/data/demos", f"hydra.run.dir={tmp}/run"], cwd=tmp,
+                       check=True)
+        brain, _, meta = Brain.load(Path(tmp) / "run" / "checkpoint")
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    for p in dest.parent.glob("checkpoint*"):
+        p.unlink()
+    brain.save(dest, extra_meta={"epoch": meta["epoch"], "made_by": made_by})
+    print(f"wrote {dest}.json and its tensors")
 
 
 def main() -> None:
-    with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([sys.executable, str(ROOT / "train.py"), "name=regression",
-                        "eval.execute=false", f"data.root={ROOT}/data/demos",
-                        f"hydra.run.dir={tmp}/run"], cwd=tmp, check=True)
-        brain, _, meta = Brain.load(Path(tmp) / "run" / "checkpoint")
-    DEST.parent.mkdir(parents=True, exist_ok=True)
-    brain.save(DEST, extra_meta={"epoch": meta["epoch"], "made_by": "train.py name=regression"})
-    print(f"wrote {DEST}.safetensors / .json")
+    if sys.argv[1:] != ["imitation"]:
+        make(DEST, ["name=regression"], "train.py name=regression")
+    make(IMITATION, ["experiment=imitate_rl", f"init_from={DEST.parent}"],
+         "train.py experiment=imitate_rl init_from=tests/data/regression")
 
 
 if __name__ == "__main__":
