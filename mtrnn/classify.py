@@ -38,15 +38,24 @@ def _resample(x: np.ndarray, n: int) -> np.ndarray:
     return np.stack([np.interp(dst, src, x[:, j]) for j in range(x.shape[1])], 1)
 
 
-def split(P: np.ndarray, home: np.ndarray, still: float) -> tuple[np.ndarray, np.ndarray]:
-    """The two halves of an action's active part (from leaving home to coming back)."""
+def split_points(P: np.ndarray, home: np.ndarray, still: float) -> tuple[int, int, int] | None:
+    """(a, mid, b): where an action's active part starts, where the arms pass home between its
+    two primitives, and where it ends (exclusive); None if the arms hardly leave home."""
     d = np.linalg.norm(P - home, axis=1) / np.sqrt(P.shape[1])
     active = np.nonzero(d > still)[0]
     if len(active) < 4:
-        return P[:2], P[-2:]
-    a, b = active[0], active[-1] + 1
+        return None
+    a, b = int(active[0]), int(active[-1]) + 1
     lo, hi = a + int(0.35 * (b - a)), a + int(0.65 * (b - a))
-    mid = lo + int(np.argmin(d[lo:hi + 1]))
+    return a, lo + int(np.argmin(d[lo:hi + 1])), b
+
+
+def split(P: np.ndarray, home: np.ndarray, still: float) -> tuple[np.ndarray, np.ndarray]:
+    """The two halves of an action's active part (from leaving home to coming back)."""
+    pts = split_points(P, home, still)
+    if pts is None:
+        return P[:2], P[-2:]
+    a, mid, b = pts
     return P[a:mid + 1], P[mid:b]
 
 

@@ -111,20 +111,49 @@ def execute(brain: Brain, is_value: torch.Tensor, env: Hoap3Env, offset_cm: floa
 
 def _execute(brain, is_value, env, offset_cm, steps, seed, feedback, lead, decode) -> Execution:
     obs = env.reset(offset_cm=offset_cm, mode="self", seed=seed)
-    dt = brain.dtype
-    state = brain.model.init_state(torch.as_tensor(is_value, dtype=dt).reshape(1, -1),
-                                   torch.ones(1, dtype=dt))
-    r = torch.cat([torch.full((n,), float(f), dtype=dt) for n, f in zip(brain.sizes, feedback,
-                                                                        strict=True)])
-    y = brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None])
+    actor = Actor(brain, is_value, obs, feedback, decode)
+    return _act(env, obs, actor.predict, steps, lead)
 
-    def predict(obs):
-        nonlocal state, y
-        x = r * brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None]) + (1 - r) * y
-        state, y = brain.model.step(state, x)
-        return posture(brain, y, decode)[0]
 
-    return _act(env, obs, predict, steps, lead)
+class Actor:
+    """The network's side of sensory-guided acting, a control step at a time: `predict(obs)`
+    mixes the perceived codes with the network's own last prediction (`feedback`), steps the
+    MTRNN in self mode and returns the predicted posture P_hat(t+1) (`decode`). The arm target
+    is then P_hat + lead (P_hat - P) (`target`).
+
+    `from_step` > 0 starts the intention part-way: the network first imagines its first
+    `from_step` steps in closed loop from the IS (mental simulation: what it would have done so
+    far), then acts on from that internal state — how the robot takes over an action whose
+    first primitive someone else did."""
+
+    def __init__(self, brain: Brain, is_value: torch.Tensor, obs, feedback=FEEDBACK,
+                 decode: str = DECODE, from_step: int = 0):
+        self.brain, self.decode = brain, decode
+        dt = brain.dtype
+        m = brain.model
+        self.state = m.init_state(torch.as_tensor(is_value, dtype=dt).reshape(1, -1),
+                                  torch.ones(1, dtype=dt))
+        self.r = torch.cat([torch.full((n,), float(f), dtype=dt)
+                            for n, f in zip(brain.sizes, feedback, strict=True)])
+        if from_step > 0:
+            self.y = brain.x0.to(dt)[None]
+            with torch.no_grad():
+                for _ in range(from_step):
+                    self.state, self.y = m.step(self.state, self.y)
+        else:
+            self.y = brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None])
+
+    @torch.no_grad()
+    def predict(self, obs) -> np.ndarray:
+        brain = self.brain
+        x = self.r * brain.encode(obs.P[None], obs.Vd[None], obs.Vv[None]) + (1 - self.r) * self.y
+        self.state, self.y = brain.model.step(self.state, x)
+        return posture(brain, self.y, self.decode)[0]
+
+
+def target(p_hat: np.ndarray, P: np.ndarray, lead: float = LEAD) -> np.ndarray:
+    """The scaled arm target for a predicted posture: P_hat + lead (P_hat - measured P)."""
+    return p_hat + lead * (p_hat - P)
 
 
 def follow(env: Hoap3Env, P: np.ndarray, offset_cm: float = 0.0, seed: int | None = None,
@@ -143,7 +172,7 @@ def _act(env: Hoap3Env, obs, predict, steps: int, lead: float) -> Execution:
     P, P_hat, block, Vv = [obs.P], [obs.P], [obs.block], [obs.Vv]
     for _ in range(steps - 1):
         p_hat = predict(obs)
-        obs = env.step_scaled(p_hat + lead * (p_hat - obs.P))
+        obs = env.step_scaled(target(p_hat, obs.P, lead))
         P.append(obs.P)
         P_hat.append(p_hat)
         block.append(obs.block)
