@@ -209,6 +209,9 @@ def from_dict(d: dict, name: str = "") -> ArchitectureConfig:
     problems: list[str] = []
     if not isinstance(d, dict):
         raise ArchitectureError(f"architecture {name or '<unnamed>'}: expected a mapping")
+    if "expanded_by" in d:     # a template (e.g. conf/dnf/selector.yaml), not an architecture
+        raise ArchitectureError(f"architecture {name or '<unnamed>'}: a template, to be "
+                                f"expanded by {d['expanded_by']}")
     # `templates:` only holds YAML anchors that fields merge in (`<<: *decision`)
     top = build(ArchitectureConfig, {k: v for k, v in d.items()
                                      if k not in ("fields", "connections", "templates")},

@@ -13,9 +13,12 @@ softmax(-NLL / `temperature`).
 
 Novelty, two tests:
 - a novel composition of learned primitives (the paper's RL before imitation) is explained
-  better by switching intentions once mid-way than by any one intention: the switch gain
-  G(t) = min_a NLL_a(t) - min_{s<=t, a, b} [NLL_a(s) + NLL_b(t) - NLL_b(s)] (kept online in
-  O(A) per step) exceeds `switch_nats`;
+  better by switching once mid-way from an intention a to an intention b whose composition
+  (a's first primitive, b's second) has not been learned, than by any one intention: the switch
+  gain G(t) = min_a NLL_a(t) - min_{s<=t, (a, b) novel} [NLL_a(s) + NLL_b(t) - NLL_b(s)] (kept
+  online in O(A^2) per step) exceeds `switch_nats`. Only such pairs count: a switch between
+  intentions whose composition is learned (R K, then U K) is an ambiguity of one primitive,
+  not a novelty, and once every composition is learned there is nothing novel to compose;
 - a movement no learned primitive explains makes large errors whatever the intention: the best
   intention's step KL, averaged over the last `window` steps, exceeds `unexplained_nats`.
 
@@ -24,7 +27,9 @@ deg, on three models (two first models trained on different CPUs, one after imit
 lowest NLL names every learned action's sequence at its end, and R vs U by the end of the first
 primitive; the switch gain of the learned actions' sequences is at most 9.0 nats, of the
 unlearned RL at least 26.2; the windowed error of the learned actions at most 2.2 nats per
-step. A step costs ~1 ms for four intentions on one core (`bench/bench_selector.py`).
+step (6.9 at block offsets of +-1, +-2 cm, where no demonstrator was recorded; the unlearned
+RL there 11). A step costs
+~1 ms for four intentions on one core (`bench/bench_selector.py`).
 
 Where a modality is hidden (occlusion), that group's input is the copy's own prediction (closed
 loop, as in mental simulation) and it does not count in the KL. `run` returns the whole history;
@@ -48,10 +53,10 @@ EPS = 1e-12
 @dataclass
 class EvidenceConfig:
     open_ratio: float = 1.0     # share of the perceived code in each copy's input (1: open loop)
-    temperature: float = 5.0    # nats: posterior = softmax(-NLL / temperature)
+    temperature: float = 10.0   # nats: posterior = softmax(-NLL / temperature)
     switch_nats: float = 15.0       # switch gain above which it is a novel composition
     window: int = 10                # steps over which the unexplained-movement test averages
-    unexplained_nats: float = 4.0   # best intention's mean step KL above which none explains
+    unexplained_nats: float = 8.0   # best intention's mean step KL above which none explains
 
     def validate(self, where: str = "evidence") -> list[str]:
         p = []
@@ -150,8 +155,12 @@ class IntentionEvidence:
         self.y: torch.Tensor | None = None      # each copy's prediction of the next step
         self.t = 0
         self.nll = np.zeros(A)
-        # min over s <= t of (min_a NLL_a(s) - NLL_b(s)), per b: the switch gain's running part
-        self.switch_from = np.zeros(A)
+        # min over s <= t of (NLL_a(s) - NLL_b(s)) per (a, b): the switch gain's running part;
+        # only the pairs whose composition (a's first primitive, b's second) is unlearned
+        self.switch_from = np.zeros((A, A))
+        names = set(self.actions)
+        self.novel_pair = np.array([[len(a) == 2 and len(b) == 2 and a[0] + b[1] not in names
+                                     for b in self.actions] for a in self.actions])
         self.kl_hist: list[np.ndarray] = []
         self.nll_hist: list[np.ndarray] = []
         self.post_hist: list[np.ndarray] = []
@@ -184,8 +193,9 @@ class IntentionEvidence:
             self.t += 1
             self.nll = self.nll + kl
             best = self.nll.min()
-            self.switch_from = np.minimum(self.switch_from, best - self.nll)
-            gain = float(best - (self.nll + self.switch_from).min())
+            self.switch_from = np.minimum(self.switch_from, self.nll[:, None] - self.nll[None])
+            two = (self.nll[None] + self.switch_from)[self.novel_pair]
+            gain = float(best - two.min()) if two.size else 0.0
             post = np.exp(-(self.nll - best) / cfg.temperature)
             post /= post.sum()
             self.kl_hist.append(kl)

@@ -106,6 +106,7 @@ class Observation:
     block: np.ndarray   # (7,) block position and quaternion (w, x, y, z)
     classes: np.ndarray  # (12, 16) retina colour classes 0..3
     t: float
+    own: np.ndarray | None = None   # (12, 16) bool: cells showing the robot's own body
 
 
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -238,7 +239,9 @@ class Hoap3Env:
                     d.eq_active[g] = 0
 
     def _track(self) -> None:
-        self._classes = self.retina.classes(self.data)
+        ids = self.retina.geom_ids(self.data)
+        self._classes = self.retina.classes(self.data, ids)
+        self._own = self.retina.own(ids)
         self.data.ctrl[self.scene.neck_act] = self.neck.update(self._classes)
 
     def hand_over(self) -> Observation:
@@ -315,4 +318,5 @@ class Hoap3Env:
         # Soft joint limits let a joint pass its range by a hair; encoders report the range.
         P, Vd = np.clip(P, 0, 1), np.clip(Vd, 0, 1)
         return Observation(P=P, Vd=Vd, Vv=CLASS_VALUES[self._classes].ravel(),
-                           block=self.block_pose(), classes=self._classes.copy(), t=float(d.time))
+                           block=self.block_pose(), classes=self._classes.copy(), t=float(d.time),
+                           own=self._own.copy())

@@ -45,6 +45,16 @@ class RayRetina:
         dirs = np.stack([uu, vv, -np.ones_like(uu)], axis=-1).reshape(-1, 3)
         self._dirs_cam = dirs / np.linalg.norm(dirs, axis=1, keepdims=True)
         self._group = _geomgroup()
+        # the robot's own geoms (every body under its chest): the robot knows its own body in
+        # view from its kinematics, so a cell it covers is not someone else's
+        chest = scene.id(mujoco.mjtObj.mjOBJ_BODY, "chest")
+        own_body = np.zeros(m.nbody, bool)
+        for b in range(m.nbody):
+            c = b
+            while c > 0 and c != chest:
+                c = m.body_parentid[c]
+            own_body[b] = c == chest
+        self.own_geom = np.append(own_body[m.geom_bodyid], False)   # [-1]: no geom
         n = width * height
         self._geomid = np.zeros(n, dtype=np.int32)
         self._dist = np.zeros(n)
@@ -59,11 +69,15 @@ class RayRetina:
                            self.width * self.height, 5.0)  # cutoff (m): the whole scene
         return self._geomid.reshape(self.height, self.width).copy()
 
-    def classes(self, data: mujoco.MjData) -> np.ndarray:
+    def classes(self, data: mujoco.MjData, ids: np.ndarray | None = None) -> np.ndarray:
         """Colour class (0..3) of each cell, (12, 16) int8."""
-        ids = self.geom_ids(data)
+        ids = self.geom_ids(data) if ids is None else ids
         cls = np.where(ids >= 0, self.scene.geom_class[np.maximum(ids, 0)], 0)
         return cls.astype(np.int8)
+
+    def own(self, ids: np.ndarray) -> np.ndarray:
+        """(12, 16) bool: the cells that show the robot's own body."""
+        return self.own_geom[ids]
 
     def __call__(self, data: mujoco.MjData) -> np.ndarray:
         """Vv: the retina as the paper's values, flattened row-major to 192."""

@@ -64,7 +64,7 @@ def expand(doc: dict, intentions: list[Intention], goals: list[str]) -> dict:
     """The template `doc` with every `$list`, `for:` and `when:` expanded (plain data)."""
     problems: list[str] = []
     lists = _lists(intentions, goals)
-    out = {k: v for k, v in doc.items() if k not in ("fields", "connections")}
+    out = {k: v for k, v in doc.items() if k not in ("fields", "connections", "expanded_by")}
     out["fields"] = []
     for i, f in enumerate(doc.get("fields") or []):
         if isinstance(f, dict) and "populations" in f:
@@ -107,18 +107,18 @@ def expand(doc: dict, intentions: list[Intention], goals: list[str]) -> dict:
     return out
 
 
-def fit_problems(cfg: ArchitectureConfig, intentions: list[Intention],
-                 goals: list[str]) -> list[str]:
-    """What the loop needs and the architecture lacks (see `REQUIRED`)."""
+def fit_problems(doc: dict, intentions: list[Intention], goals: list[str]) -> list[str]:
+    """What the loop needs and the expanded architecture `doc` lacks (see `REQUIRED`)."""
     lists = _lists(intentions, goals)
     p = []
-    names = {f.name: f for f in cfg.fields}
+    names = {f.get("name"): f.get("populations") or [] for f in doc.get("fields") or []
+             if isinstance(f, dict)}
     for fld, pops in REQUIRED.items():
         if fld not in names:
             p.append(f"field {fld} missing (the selector reads and writes it)")
             continue
         want = _populations(pops, lists, fld, [])
-        lack = [x for x in want if x not in names[fld].populations]
+        lack = [x for x in want if not isinstance(names[fld], list) or x not in names[fld]]
         if lack:
             p.append(f"field {fld} lacks populations {lack} (the model's intentions "
                      f"{lists['$intentions']}, goals {goals})")
@@ -137,10 +137,10 @@ def build(intentions: list[Intention], goals: list[str],
     if not isinstance(doc, dict):
         raise ArchitectureError(f"{path}: expected a mapping at the top")
     try:
-        cfg = from_dict(expand(doc, intentions, goals), name=path.stem)
+        expanded = expand(doc, intentions, goals)
+        problems = fit_problems(expanded, intentions, goals)
+        if problems:
+            raise ArchitectureError("does not fit the model: " + "; ".join(problems))
+        return from_dict(expanded, name=path.stem)
     except ArchitectureError as e:
         raise ArchitectureError(f"{path}: {e}") from e
-    problems = fit_problems(cfg, intentions, goals)
-    if problems:
-        raise ArchitectureError(f"{path}: does not fit the model: " + "; ".join(problems))
-    return cfg

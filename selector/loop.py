@@ -45,6 +45,7 @@ from selector.intentions import Intention, goals, intentions, primitive_posterio
 from selector.perception import hand_at_side
 from selector.task import TaskConfig
 
+TIP_DEG = 45.0
 UNLEARNED_HINT = ("the partner's action is not one the robot has learned; to learn RL from the "
                   "demonstrator: python train.py experiment=imitate_rl")
 
@@ -60,7 +61,9 @@ class LoopConfig:
     warn_steps: int = 10         # control steps the warning takes to say
     prefer: float = 0.05         # a weak preference for the earlier learned (breaks ties)
     on: float = 1.5              # amplitude of an on/off input (task, goal, turn, CoS, novelty)
-    gain: float = 1.5            # the evidence's posterior times this into ASL and AOL_first
+    gain: float = 1.2            # the evidence's posterior times this into ASL and AOL_first
+    side: float = 0.3            # share of the partner's hand at the block's side that is seen
+                                 # as "at the side" (selector.perception)
     evidence: EvidenceConfig = field(default_factory=EvidenceConfig)
     feedback: list[float] = field(default_factory=lambda: list(FEEDBACK))
     lead: float = LEAD
@@ -98,7 +101,7 @@ class Bench:
     """One task's run (see the module docstring); `run()` returns (timeline, history)."""
 
     def __init__(self, task: TaskConfig, brain: Brain, arch_cfg: ArchitectureConfig,
-                 cfg: LoopConfig | None = None, render=None):
+                 cfg: LoopConfig | None = None):
         self.task, self.brain, self.cfg = task, brain, cfg or LoopConfig()
         self.intentions: list[Intention] = intentions(brain)
         self.by_name = {i.name: i for i in self.intentions}
@@ -108,7 +111,6 @@ class Bench:
                                       seed=self.cfg.seed))
         self.demo = Demonstrator(self.env)
         self.evidence = IntentionEvidence(brain, self.cfg.evidence)
-        self.render = render                  # optional frame grabber (the video)
         self.t = 0                            # control steps since the start
         self.applied: dict[str, tuple[str, float]] = {}
         self.candidate: tuple[str | None, int] = (None, 0)
@@ -116,7 +118,8 @@ class Bench:
         self.tl = {"task": task.name, "kind": task.task, "goal": task.goal or None,
                    "learned": list(brain.actions), "decisions": [], "warnings": [],
                    "errors": [], "novel": [], "turns": [], "evidence": [], "notes": []}
-        self.frames: list[dict] = []
+        self.qpos_hist: list[np.ndarray] = []
+        self.classes_hist: list[np.ndarray] = []
         self.phase = "partner"
         self.warned_at: int | None = None
         self.fields_hist: list[torch.Tensor] = []
@@ -150,10 +153,9 @@ class Bench:
         for _ in range(self.cfg.substeps):
             self.arch.step()
         self.fields_hist.append(self.arch.u.clone())
+        self.qpos_hist.append(self.env.data.qpos.copy())
+        self.classes_hist.append(obs.classes.copy())
         self._watch()
-        if self.render is not None:
-            self.frames.append({"t": self.t, "image": self.render(self.env),
-                                "classes": obs.classes.copy()})
         self.t += 1
 
     def _watch(self) -> None:
@@ -210,8 +212,8 @@ class Bench:
                                                 "switch_gain": round(r.switch_gain, 3),
                                                 "hidden": hidden})
                     seen = self.evidence_inputs(r)
-                seen["side"] = ("AOL_side.side", 0.0 if hidden else
-                                self.cfg.on * hand_at_side(obs.classes))
+                at_side = not hidden and hand_at_side(obs.classes, obs.own) >= self.cfg.side
+                seen["side"] = ("AOL_side.side", self.cfg.on if at_side else 0.0)
             else:                       # the partner gave its action up: so does ASL
                 seen = {k_: v for k_, v in seen.items() if not k_.startswith("asl.")}
                 seen["side"] = ("AOL_side.side", 0.0)
@@ -323,7 +325,9 @@ class Bench:
             self.phase = "robot"
             self.act(turn, base, done_acts, done_goals)
             blocks = np.asarray(turn.pop("blocks"))
-            tip = np.nonzero(tilt_deg(blocks[:, 3:]) > 20)[0]
+            # tipped: past TIP_DEG (a lift may tilt a held block by up to ~22 deg; a block past
+            # 45 deg is falling over)
+            tip = np.nonzero(tilt_deg(blocks[:, 3:]) > TIP_DEG)[0]
             turn["t_tipped"] = int(turn["t_start"] + tip[0]) if len(tip) else None
             out = judge(blocks)
             turn["goal_reached"] = reached(self.goal_cfgs[self.task.goal], out, blocks) \
@@ -336,7 +340,7 @@ class Bench:
         h = torch.stack(self.fields_hist) if self.fields_hist else \
             torch.zeros(0, self.arch.N)
         history = {"fields": {n: h[:, s].numpy().copy() for n, s in self.arch.slices.items()},
-                   "frames": self.frames}
+                   "qpos": np.asarray(self.qpos_hist), "classes": np.asarray(self.classes_hist)}
         return self.tl, history
 
 

@@ -159,7 +159,15 @@ connections:
 
 
 def test_shipped_architectures_load():
+    """Every conf/dnf/*.yaml loads and runs; a template (selector.yaml, expanded for a model by
+    selector.architecture, tested in test_selector.py) says so instead."""
+    import yaml
+
     for p in sorted((ROOT / "conf" / "dnf").glob("*.yaml")):
+        if "expanded_by" in yaml.safe_load(p.read_text()):
+            with pytest.raises(ArchitectureError, match="a template, to be expanded by"):
+                load(p)
+            continue
         Architecture(load(p)).run(5)
     with pytest.raises(ArchitectureError, match="unknown field"):
         from_dict({"fields": [{"name": "A", "populations": ["x"]}],

@@ -22,6 +22,7 @@
 #   decision: mono-stable, one winner, lives while its input does;
 #   memory:   multi-bump, bistable: outlives its input (NOVEL, DONE, DONE_act).
 name: selector
+expanded_by: selector.architecture.build
 dt: 1.0
 templates:
   decision: &decision {tau: 5, h: -5, beta: 4, k: 4.3, pop_sigma: 2.5,
@@ -59,7 +60,7 @@ fields:
   # action execution (000 AEL): the intention the robot enacts, or a warning
   - {<<: *decision, name: AEL, size: 50, populations: [$intentions, warn]}
 connections:
-  - {for: [a], only: {second: K}, source: AOL_side.side, target: ASL.$a, weight: 0.5}
+  - {for: [a], only: {second: K}, source: AOL_side.side, target: ASL.$a, weight: 0.8}
   - {for: [a, g], when: reaches, source: ASL.$a, target: IL.$g, weight: 1.5}
   - {source: NOVEL.novel, target: [ASL, IL, IMITATE, COMPLETE, TURNS, AEL], weight: -3.0}
   # imitation: the partner's intention, once it is the robot's turn
