@@ -35,7 +35,15 @@ from dnf.architecture import Architecture
 from dnf.config import ArchitectureConfig
 from mtrnn.brain import Brain
 from mtrnn.evidence import EvidenceConfig, IntentionEvidence
-from mtrnn.execute import DECODE, FEEDBACK, LEAD, Actor, target
+from mtrnn.execute import (
+    DECODE,
+    FEEDBACK,
+    LEAD,
+    Actor,
+    decode_problems,
+    feedback_problems,
+    target,
+)
 from mtrnn.threads import torch_threads
 from robots.demonstrator import Demonstrator
 from robots.env import EnvConfig, Hoap3Env
@@ -80,6 +88,12 @@ class LoopConfig:
                 p.append(f"{where}.{k} must be in {lo}..{hi}, got {getattr(self, k)}")
         if not 0 < self.home_still < 0.5:
             p.append(f"{where}.home_still must be in (0, 0.5), got {self.home_still}")
+        for k, lo, hi in (("prefer", 0, 1), ("on", 0.5, 5), ("gain", 0.5, 5), ("side", 0.05, 1),
+                          ("lead", 0, 2)):
+            if not lo <= getattr(self, k) <= hi:
+                p.append(f"{where}.{k} must be in [{lo}, {hi}], got {getattr(self, k)}")
+        p += decode_problems(f"{where}.decode", self.decode)
+        p += feedback_problems(f"{where}.feedback", self.feedback)
         if not 0 <= self.noise <= 0.5:
             p.append(f"{where}.noise must be in [0, 0.5], got {self.noise}")
         if self.seed < 0:

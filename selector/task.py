@@ -86,6 +86,14 @@ class TaskConfig:
             p.append(f"{w}: a complete task needs a shared goal")
         if goals is not None and self.goal and self.goal not in goals:
             p.append(f"{w}: unknown goal {self.goal!r}; goals: {', '.join(goals)}")
+        if goals is not None:
+            bad = [g for g in self.expect.errors if g not in goals]
+            if bad:
+                p.append(f"{w}: expect.errors names unknown goals {bad}; goals: "
+                         f"{', '.join(goals)}")
+        o = self.expect.outcome
+        if o and not (len(o) == 2 and o[0] in "RU?" and o[1] in "KL?"):
+            p.append(f"{w}: expect.outcome must be an outcome label (RK, U?, ...), got {o!r}")
         for a in self.needs + self.unlearned:
             if a not in ACTIONS:
                 p.append(f"{w}: {a!r} in needs/unlearned is not an action ({', '.join(ACTIONS)})")

@@ -343,6 +343,32 @@ def test_fuzz_scenario_yaml(tmp_path):
                "expect.complete"))     # null: not checked
 
 
+def test_fuzz_task_yaml(tmp_path):
+    from selector.intentions import GOALS
+    from selector.task import load_task
+
+    src = ROOT / "conf" / "task" / "error_left.yaml"
+    doc = yaml.safe_load(src.read_text())
+    doc["partner"][0]["occlude"] = [10, 20]
+    path = tmp_path / "t.yaml"
+    goals = sorted(p.stem for p in GOALS.glob("*.yaml"))
+
+    def load(d):
+        path.write_text(yaml.safe_dump(d))
+        problems = load_task(path).validate(["RK", "UK", "UL"], goals, ["EML", "ASL"])
+        if problems:
+            raise ValueError("; ".join(problems))
+
+    load(doc)
+    fuzz("task YAML", doc, load, ValueError,
+         optional=("name", "description", "paper", "task", "goal", "partner", "needs",
+                   "unlearned", "knockout", "steps", "expect", "partner.0.does",
+                   "partner.0.view_deg", "partner.0.offset_cm", "partner.0.heeds_warning",
+                   "partner.0.occlude"),
+         free=("name", "description", "paper", "partner.0.view_deg", "partner.0.offset_cm",
+               "steps", "partner.0.occlude", "goal", "expect"))
+
+
 # -- command lines: Hydra configs and argparse ---------------------------------------------------
 def overrides_of(cfg: dict, prefix=""):
     for k, v in cfg.items():
@@ -362,7 +388,7 @@ def cli_outcome(fn, capsys) -> tuple[int, str]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("app", ["train", "plan", "joint"])
+@pytest.mark.parametrize("app", ["train", "plan", "joint", "partner"])
 def test_fuzz_command_line_overrides(app, capsys, tmp_path, monkeypatch):
     """Each config key of train.py / plan.py / joint.py set to a wrong type, NaN or out of
     range on the command line: refused before Hydra starts (exit 2, one line naming the key),
@@ -386,7 +412,8 @@ def test_fuzz_command_line_overrides(app, capsys, tmp_path, monkeypatch):
     bad, accepted = [], []
     free = {"name", "data.root", "checkpoint", "goal.name", "goal.description", "scenario.name",
             "scenario.paper", "scenario.description", "architecture", "resume_dir",
-            "init_from", "goal.yaw_deg", "scenario.done_when"}
+            "init_from", "goal.yaw_deg", "scenario.done_when", "task.name", "task.description",
+            "task.paper"}
     for key, value in overrides_of(cfg):
         if isinstance(value, list):
             trials = ["abc", "[abc]", "nan"]
@@ -401,7 +428,8 @@ def test_fuzz_command_line_overrides(app, capsys, tmp_path, monkeypatch):
         for t in trials:
             counts["cases"] += 1
             argv = [f"{key}={t}"] + ([f"checkpoint={REGRESSION}"]
-                                     if app == "plan" and key != "checkpoint" else [])
+                                     if app in ("plan", "partner") and key != "checkpoint"
+                                     else [])
             code, err = cli_outcome(lambda a=argv: check_overrides(a, app, f"{app}.py",
                                                                    validate=validate), capsys)
             if code == 2:
