@@ -283,3 +283,18 @@ def test_a_task_file_with_a_wrong_type_is_one_error(tmp_path):
         load_task(p)
     t = replace(load_task(ROOT / "conf" / "task" / "imitate_ul.yaml"), task="dance")
     assert "task must be one of imitate, complete, take_turns" in t.validate()[0]
+
+
+def test_an_architecture_that_does_not_fit_stops_partner_py_and_writes_nothing(tmp_path):
+    doc = (ROOT / "conf" / "dnf" / "selector.yaml").read_text()
+    bad = tmp_path / "arch.yaml"
+    bad.write_text(doc.replace("populations: [$intentions, warn]", "populations: [RK, warn]"))
+    r = subprocess.run([sys.executable, str(ROOT / "partner.py"), f"architecture={bad}",
+                        f"checkpoint={FIRST}"], capture_output=True, text=True, cwd=tmp_path,
+                       timeout=120)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "does not fit the model: field AEL lacks populations " \
+        "['UK', 'UL']" in lines[0], r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) in (["arch.yaml"], ["arch.yaml", "outputs"])
+    assert not any(p.is_file() for p in (tmp_path / "outputs").rglob("*"))
