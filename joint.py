@@ -1,8 +1,8 @@
 """Run a joint-action scenario: the robot infers its partner's goal and emotion and picks a
-complementary action (Erlhagen & Bicho, papers 000 and 001).
+complementary action (Erlhagen & Bicho, Erlhagen 2014 and Silva 2016).
 
-    python joint.py                               # scenario=s51_anticipation (000 Sec 5.1)
-    python joint.py scenario=exp1_2               # 001 Experiment 1-2
+    python joint.py                               # s51_anticipation (Erlhagen 2014 Sec 5.1)
+    python joint.py scenario=exp1_2               # Silva 2016 Experiment 1-2
     python joint.py -m scenario=exp4_fear,exp4_neutral,exp4_happy
     python -m joint.report                        # every scenario against the papers
 

@@ -7,8 +7,8 @@ architecture <= 200 us).
 Prints steps/s of 100 stacked 100-neuron fields sharing a kernel (one GEMM a step) and with a
 kernel each (a batched product), beside one field stepped 100 times as the baseline measured in
 the same run; then the time of one step of conf/dnf/joint_action.yaml, bare and inside the
-whole-construction scenario (001 Exp 5: inputs and gates changing as the task goes on), and the
-scenario's simulated seconds per wall second with the robot loop.
+whole-construction scenario (Silva 2016 Exp 5: inputs and gates changing as the task goes
+on), and the scenario's simulated seconds per wall second with the robot loop.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Many Amari fields stepped together (paper 000 Eq 1-3, 10-11; 001 Eq 1-4).
+"""Many Amari fields stepped together (Erlhagen 2014 Eq 1-3, 10-11; Silva 2016 Eq 1-4).
 
 Each field obeys, by Euler steps of dt,
 
@@ -8,8 +8,8 @@ with f the sigmoid 1 / (1 + exp(-beta (u - threshold))) or Amari's step. Fields 
 size are stacked into one (F, n) tensor per bank, so the lateral interaction of a bank is one
 matrix product (one GEMM when its fields share a kernel, a batched one otherwise). Couplings
 are a single (neurons x populations) matrix applied to the vector of which populations are
-suprathreshold (the source's gate g_j of 000 Eq 10). `run` returns the whole history; every
-reading (winners, bumps) is a function of it.
+suprathreshold (the source's gate g_j of Erlhagen 2014 Eq 10). `run` returns the whole
+history; every reading (winners, bumps) is a function of it.
 """
 
 from __future__ import annotations
@@ -178,7 +178,7 @@ class Architecture:
         self._Sc = torch.zeros(self.N, dtype=self.dtype)
 
     def output(self, u: torch.Tensor, out: torch.Tensor | None = None) -> torch.Tensor:
-        """f(u): the sigmoid of 000 Eq 3, or Amari's step for fields with output: step."""
+        """f(u): the sigmoid of Erlhagen 2014 Eq 3, or Amari's step for fields with output: step."""
         f = torch.addcmul(self._bthr, u, self.beta, out=out).sigmoid_()
         if self.any_step:
             f = torch.where(self.step_out, (u > self.thr).to(u.dtype), f, out=out)

@@ -6,13 +6,13 @@ level `h` (negative: the papers' global inhibition h > 0 is -h here), an
 output sigmoid slope `beta` and `threshold`, and a lateral-interaction `kernel`. Populations are
 named points spread evenly along their field (centre of population i of P: (i + 0.5) size / P);
 on a 2-D field they tile it row by row on a grid of ceil(sqrt(P)) columns.
-Connections are declared from source to target, `source: FIELD.pop`, `target: FIELD.pop`, with
-a `weight` a_mj: while the source population is suprathreshold, the target gets a Gaussian input
-of amplitude weight x the target field's `k` at the target population (paper 000 Eq 10, 001
-Eq 4). A target that names a whole field (`target: FIELD`) gets a uniform input instead (a
-global boost or, with a negative weight, a switch that disables the field, as 001's positive
-emotion disables the error checks); `source` or `target` may be a list, which declares one
-connection per pair. `validate()` collects every problem into one message.
+Connections are declared from source to target, `source: FIELD.pop`, `target: FIELD.pop`, with a
+`weight` a_mj: while the source population is suprathreshold, the target gets a Gaussian input of
+amplitude weight x the target field's `k` at the target population (Erlhagen 2014 Eq 10, Silva 2016
+Eq 4). A target that names a whole field (`target: FIELD`) gets a uniform input instead (a global
+boost or, with a negative weight, a switch that disables the field, as Silva 2016's positive emotion
+disables the error checks); `source` or `target` may be a list, which declares one connection per
+pair. `validate()` collects every problem into one message.
 
     fields:
       - {name: AOL, size: 60, tau: 10, h: -3, populations: [above, side], kernel: {A: 4}}
@@ -41,8 +41,8 @@ class ArchitectureError(ValueError):
 
 @dataclass
 class ForgetConfig:
-    """Memory that forgets by adapting the resting level (000 Eq 11, Bicho et al. 2000): while
-    the field holds a bump h relaxes at rate `r_forget` to `h_mono` (mono-stable: the bump
+    """Memory that forgets by adapting the resting level (Erlhagen 2014 Eq 11, Bicho et al. 2000):
+    while the field holds a bump h relaxes at rate `r_forget` to `h_mono` (mono-stable: the bump
     decays), otherwise at rate `r_restore` back to the field's bistable h."""
     h_mono: float = -8.0
     r_forget: float = 0.0
@@ -60,7 +60,7 @@ class FieldConfig:
     threshold: float = 0.0
     output: str = "sigmoid"        # sigmoid | step (Amari's Heaviside)
     kernel: KernelConfig = field(default_factory=KernelConfig)
-    k: float = 1.0                 # scale of all coupling input into this field (000 Eq 10)
+    k: float = 1.0                 # scale of all coupling input (Erlhagen 2014 Eq 10)
     pop_sigma: float = 3.0         # width of the Gaussian input at a population (neurons)
     noise: float = 0.0             # std of the white noise on du (per sqrt(time))
     populations: list[str] = field(default_factory=list)

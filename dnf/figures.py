@@ -1,4 +1,4 @@
-"""Field space-time plots (like paper 000 Fig 3, 5, 7, 8): u(x, t) of each field as an image,
+"""Field space-time plots (like Erlhagen 2014 Fig 3, 5, 7, 8): u(x, t) of each field as an image,
 time upward, populations marked along x, the threshold contour drawn (a 2-D field shows, for
 each column, its strongest row)."""
 

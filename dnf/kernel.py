@@ -1,15 +1,15 @@
-"""Lateral-interaction kernels of Amari fields (Erlhagen & Bicho 2006/2014, paper 000 Eq 2).
+"""Lateral-interaction kernels of Amari fields (Erlhagen 2014, Eq 2).
 
 A kernel is a function w(d) of the distance d between two neurons (in neurons, i.e. grid
 steps); `matrix(n)` turns it into the (n, n) interaction matrix of a field of n neurons, so the
 lateral input is f(u) @ W (the integral of Eq 1 as a sum over neurons, dx = 1); `matrix_at`
 does the same for neurons at any positions (a 2-D field: w of the Euclidean distance).
 
-- `gauss_global`: A exp(-d^2 / 2 sigma^2) - w_inhib  (000 Eq 2: local excitation, constant
+- `gauss_global`: A exp(-d^2 / 2 sigma^2) - w_inhib  (Erlhagen 2014 Eq 2: local excitation, constant
   global inhibition: one winner, a decision field);
 - `mexican_hat`: A exp(-d^2 / 2 sigma^2) - A_inh exp(-d^2 / 2 sigma_inh^2) - w_inhib;
 - any kernel with `cutoff`: w = 0 beyond that distance (limited range, so separate bumps do not
-  compete: multi-bump working memory, 000 Sec 3, OML and CSGL).
+  compete: multi-bump working memory, Erlhagen 2014 Sec 3, OML and CSGL).
 """
 
 from __future__ import annotations
@@ -64,22 +64,23 @@ class KernelConfig:
         return self.w(d)
 
     def W_integral(self, a: float) -> float:
-        """Amari's W(a) = integral_0^a w(x) dx (000 Eq 5), for gauss_global without cutoff."""
+        """Amari's W(a) = integral_0^a w(x) dx (Erlhagen 2014 Eq 5), for gauss_global without
+        cutoff."""
         if self.kind != "gauss_global" or self.cutoff:
             raise ValueError("W_integral is closed-form for gauss_global without cutoff only")
         return self.A * self.sigma * sqrt(pi / 2) * erf(a / (self.sigma * sqrt(2))) \
             - self.w_inhib * a
 
     def W_max(self) -> tuple[float, float]:
-        """(W_m, argmax): W's maximum over a > 0, where w(a) = 0 (000 Eq 9)."""
+        """(W_m, argmax): W's maximum over a > 0, where w(a) = 0 (Erlhagen 2014 Eq 9)."""
         if self.w_inhib <= 0:
             return float("inf"), float("inf")
         a = self.sigma * sqrt(2 * np.log(self.A / self.w_inhib)) if self.A > self.w_inhib else 0.0
         return self.W_integral(a), a
 
     def bump_widths(self, h_paper: float, s: float = 0.0) -> list[float]:
-        """Widths a with W(a) = h_paper - s (000 Eq 8 for a flat input s; h_paper = -h > 0):
-        Amari's two solutions a1 < a2 when W_m > h, of which a2 is the stable bump."""
+        """Widths a with W(a) = h_paper - s (Erlhagen 2014 Eq 8 for a flat input s; h_paper =
+        -h > 0): Amari's two solutions a1 < a2 when W_m > h, of which a2 is the stable bump."""
         wm, am = self.W_max()
         target = h_paper - s
         if target > wm:
@@ -102,7 +103,7 @@ class KernelConfig:
     def lattice_bump_band(self, h_paper: float, n_max: int = 2000) -> tuple[int, int] | None:
         """Widths m (neurons) of the self-sustained bumps a step-output field of unit spacing
         holds: its edge neuron stays excited, sum_{j<m} w(j) >= h, and its outer neighbour
-        stays below, sum_{1<=j<=m} w(j) < h (the lattice form of 000 Eq 7). Amari's stable
+        stays below, sum_{1<=j<=m} w(j) < h (the lattice form of Erlhagen 2014 Eq 7). Amari's stable
         continuum width a2 lies in or next to this band; the band's width, about
         (A + w_inhib) / w_inhib neurons, is the lattice's pinning."""
         w = self.w(np.arange(n_max + 1))

@@ -1,10 +1,10 @@
-"""The run behind `joint.py` (papers 000 Sec 5, 001 Sec 5): one scenario through the
+"""The run behind `joint.py` (Erlhagen 2014 Sec 5, Silva 2016 Sec 5): one scenario through the
 joint-action architecture with the robot in the loop.
 
 Prints the decision timeline (time, winning AEHA population, the robot's face, the inferred
 emotion, the speech line) and whether each result the paper reports was reproduced; writes
-timeline.json, summary.json, space-time PNGs of the scenario's fields (like 000 Fig 3, 5, 7,
-8 and 001 Fig 8, 9, 12, 13) and the same figures and the timeline to TensorBoard.
+timeline.json, summary.json, space-time PNGs of the scenario's fields (like Erlhagen 2014 Fig
+3, 5, 7, 8 and Silva 2016 Fig 8, 9, 12, 13) and the same figures and the timeline to TensorBoard.
 """
 
 from __future__ import annotations

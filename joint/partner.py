@@ -13,8 +13,8 @@ end, face and occluder steps take no time. Triggers:
 
 plus `delay` seconds. Robot events count from the moment the step before started. A hand
 action waits for the hand to be free, unless it has `interrupt: true`: then it ends the one
-under way, which has no effect (a grip for inserting ends without the insertion: 001 Exp 2-2's
-partner heeding the warning).
+under way, which has no effect (a grip for inserting ends without the insertion: Silva 2016
+Exp 2-2's partner heeding the warning).
 
 Hand actions (`do`), each shown to the robot's vision as the AOL_hand population in brackets:
 
@@ -26,7 +26,7 @@ Hand actions (`do`), each shown to the robot's vision as the AOL_hand population
 - `reach PART`: a reach towards the part, the grip not yet seen [reach]; ends without effect
   (a grip step usually follows);
 - `reach_hidden PART`: reach behind the occluder [reach]: the robot never sees the grip; at
-  the end the hidden part is attached as with insert (000 Sec 5.2);
+  the end the hidden part is attached as with insert (Erlhagen 2014 Sec 5.2);
 - `hold_out_hand`: ask the robot for a piece [hold_out_hand] until it gives one;
 - `remove PART`: take an attached part off the construction [remove];
 - `hesitate`: no object-directed action for `duration` [idle];

@@ -4,7 +4,7 @@
     python -m joint.report --pictures docs/img   # also the README's space-time pictures
 
 For each scenario: the paper's decision sequence (and errors, faces, emotions where it reports
-them) beside ours, and the task times of 001 Experiment 4 beside the paper's Table 1.
+them) beside ours, and the task times of Silva 2016 Experiment 4 beside the paper's Table 1.
 """
 
 from __future__ import annotations
@@ -59,8 +59,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{'':<17}   decisions: {' > '.join(got)}"
               + (f"; built at {tt:.1f} s" if tt is not None else ""))
     if times:
-        print("\n001 Experiment 4, time to build the lower section (paper: a person; here: the "
-              "scripted partner, the robot's tempo set by the inferred emotion):")
+        print("\nSilva 2016 Experiment 4, time to build the lower section (paper: a person; "
+              "here: the scripted partner, the robot's tempo set by the inferred emotion):")
         for k, paper in PAPER_EXP4_S.items():
             ours = times.get(k)
             print(f"  {k:<13} paper {paper:5.0f} s ({paper / PAPER_EXP4_S['exp4_neutral']:.2f}"

@@ -1,16 +1,16 @@
 """The robot in the joint-action loop: its vision feeds the fields, its AEHA decides, its
-motor system carries out the winner (paper 000 Sec 4-5; 001 Sec 2, 5).
+motor system carries out the winner (Erlhagen 2014 Sec 4-5; Silva 2016 Sec 2, 5).
 
 Every 50 ms step the robot (1) turns what it sees into field inputs: the partner's hand
 action into AOL_hand, the face into the action-unit fields, the parts in each workspace into
 OML (a place it cannot see gets no input, so memory answers; a place seen empty erases), the
 construction into CSGL_done; (2) reads the winner of AEHA. A winner that holds for `hold_s` is
-a decision: the robot says it, then moves; a different winner aborts it (000 Sec 5.1: the nut
-is not handed over once the partner puts the wheel back), and so does a bump that loses its
+a decision: the robot says it, then moves; a different winner aborts it (Erlhagen 2014 Sec 5.1: the
+nut is not handed over once the partner puts the wheel back), and so does a bump that loses its
 support. At the end the act changes the world and its condition of satisfaction inhibits the
-population for `cos_s`, so the field is free for the next decision (as the CoS of
-Sandamirskaya's elementary behaviours). The inferred emotion sets the tempo: speech and
-movement times scale with it (001 Exp 4: slower for a fearful partner, faster for a happy one).
+population for `cos_s`, so the field is free for the next decision (as the CoS of Sandamirskaya's
+elementary behaviours). The inferred emotion sets the tempo: speech and movement times scale with it
+(Silva 2016 Exp 4: slower for a fearful partner, faster for a happy one).
 """
 
 from __future__ import annotations

@@ -25,7 +25,7 @@ from runio.checks import build
 ROOT = Path(__file__).resolve().parent.parent
 ARCHITECTURE = ROOT / "conf" / "dnf" / "joint_action.yaml"
 #: The most Euler steps a run may take, and the most memory its field history may hold: the
-#: longest shipped scenario (001 Experiment 4) takes ~4,000 steps of ~0.8 MB each at 0.05 s.
+#: longest shipped scenario (Silva 2016 Experiment 4) takes ~4,000 steps of ~0.8 MB each at 0.05 s.
 MAX_STEPS = 200_000
 MAX_HISTORY_BYTES = 2 << 30
 

@@ -1,12 +1,12 @@
-"""The toy-vehicle assembly of papers 000 (Sec 4) and 001 (Sec 4) as a small world model.
+"""The toy-vehicle assembly of Erlhagen 2014 (Sec 4) and Silva 2016 (Sec 4) as a small world model.
 
-Parts lie in the robot's or the partner's workspace (counts), may be hidden from the robot
-(001 Exp 1-2: a nut the robot cannot see) or behind an occluder (000 Sec 5.2), may be in the
-partner's hand, and become sub-goals of the construction when attached. Sub-goals ending in _R
-are the robot's side of the platform, _H the partner's; columns 1 and 4 are the robot's to
-plug, 2 and 3 the partner's (001 Sec 5.2), the top the partner's. The world does not enforce
-the assembly order: a partner may plug column 3 too early, which is what the robot's error
-monitoring is for (001 Exp 2-3).
+Parts lie in the robot's or the partner's workspace (counts), may be hidden from the robot (Silva
+2016 Exp 1-2: a nut the robot cannot see) or behind an occluder (Erlhagen 2014 Sec 5.2), may be in
+the partner's hand, and become sub-goals of the construction when attached. Sub-goals ending in _R
+are the robot's side of the platform, _H the partner's; columns 1 and 4 are the robot's to plug, 2
+and 3 the partner's (Silva 2016 Sec 5.2), the top the partner's. The world does not enforce the
+assembly order: a partner may plug column 3 too early, which is what the robot's error monitoring is
+for (Silva 2016 Exp 2-3).
 """
 
 from __future__ import annotations
@@ -22,7 +22,8 @@ ROBOT_SUBGOAL = {"wheel": "wheel_R", "nut": "nut_R", "col1": "col1", "col4": "co
 PARTNER_SUBGOAL = {"wheel": "wheel_H", "nut": "nut_H", "col2": "col2", "col3": "col3",
                    "top": "top"}
 SECTIONS = {"lower": LOWER, "all": ALL}
-# the assembly plan (000 Sec 4; 001 Sec 5.2's column order): what must be done before
+# the assembly plan (Erlhagen 2014 Sec 4; Silva 2016 Sec 5.2's column order): what must be
+# done before
 PREREQ = {"nut_R": ("wheel_R",), "nut_H": ("wheel_H",), "col1": ("nut_R", "nut_H"),
           "col2": ("col1",), "col3": ("col2",), "col4": ("col3",), "top": ("col4",)}
 

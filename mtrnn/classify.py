@@ -1,4 +1,4 @@
-"""Primitive classifier (DESIGN Sec 7): names an arm trajectory RK, RL, UK, UL or X.
+"""Primitive classifier (docs/design.md): names an arm trajectory RK, RL, UK, UL or X.
 
 Arie et al. (2011) labelled each initial state's imagery by hand (Fig 12, 14); this automates it.
 An imagery's proprioceptive trajectory P (T, 8) is split into its two halves at the step,

@@ -1,4 +1,4 @@
-"""Teaching sequences on disk (DESIGN Sec 4): one `.npz` per sequence plus `index.json`.
+"""Teaching sequences on disk (docs/design.md): one `.npz` per sequence plus `index.json`.
 
 Arrays per sequence (T steps): `P` (T, 8), `Vd` (T, 2), `Vv` (T, 192), `block` (T, 7), `qpos`
 (T, nq) for replay, `target` (T, 8) the scaled arm targets, `labels` (T,) the per-step primitive

@@ -1,4 +1,4 @@
-"""Record the teaching sequences into `data/demos/` (DESIGN Sec 4).
+"""Record the teaching sequences into `data/demos/` (docs/design.md).
 
     python -m robots.record                # the 24 shipped sequences into data/demos/
     python -m robots.record --out /tmp/d   # elsewhere

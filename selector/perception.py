@@ -1,5 +1,6 @@
-"""What the robot's retina shows of the partner's hand beside the block (000's AOL: the observed
-grip, here whether the partner's hand is at the block's side, at its height, as to push it).
+"""What the robot's retina shows of the partner's hand beside the block (Erlhagen 2014's AOL: the
+observed grip, here whether the partner's hand is at the block's side, at its height, as to push
+it).
 
 The demonstrator grips the block from the top for R, U and L, and comes to its side only to knock
 it over (K): a hand at the side, level with the block, is the earliest sign of K, seen several

@@ -107,9 +107,15 @@ def sweep(brains: dict, seeds=(0, 1, 2)) -> tuple[list[dict], bool]:
     return rows, ok
 
 
+def fields_ok(r: dict) -> bool:
+    """Every check of the fields' choices held (decisions, errors, novelty, their timing), the
+    outcome aside: what the robot's own execution achieved is in OUTCOME."""
+    return all(v for k, v in r["reproduced"].items() if k not in OUTCOME)
+
+
 def format_tasks(rows: list[dict]) -> str:
-    out = [f"{'task':<22} {'model':<9} {'logic':<6} {'decisions':<18} {'decided':>7} "
-           f"{'hand-over':>9}  outcome / notes"]
+    out = [f"{'task':<22} {'model':<9} {'logic':<6} {'fields':<6} {'decisions':<18} "
+           f"{'decided':>7} {'hand-over':>9}  outcome / notes"]
     for r in rows:
         if "skipped" in r:
             out.append(f"{r['task']:<22} {r['model']:<9} {'skip':<6} {r['skipped']}")
@@ -124,8 +130,9 @@ def format_tasks(rows: list[dict]) -> str:
             extra += f"; warned at {r['warned_t'] / 10:.1f}s"
         fails = [k for k, v in r["reproduced"].items() if not v]
         logic = "yes" if r["all_reproduced"] else "NO"
-        out.append(f"{r['task']:<22} {r['model']:<9} {logic:<6} {dec:<18} {d:>7} {h:>9}  "
-                   f"{extra}" + (f"  (not: {', '.join(fails)})" if fails else ""))
+        fok = "yes" if fields_ok(r) else "NO"
+        out.append(f"{r['task']:<22} {r['model']:<9} {logic:<6} {fok:<6} {dec:<18} {d:>7} "
+                   f"{h:>9}  {extra}" + (f"  (not: {', '.join(fails)})" if fails else ""))
     return "\n".join(out)
 
 
@@ -151,7 +158,9 @@ def report(checkpoint: str, first: str | None, do_sweep: bool) -> bool:
     rows, ok = tasks_table(brains, LoopConfig())
     print(format_tasks(rows))
     n = sum(bool(r.get("all_reproduced")) for r in rows)
-    print(f"{n}/{len(rows)} tasks follow the architecture's logic")
+    f = sum(fields_ok(r) for r in rows if "reproduced" in r)
+    print(f"{n}/{len(rows)} tasks follow the architecture's logic in full; the fields' choices "
+          f"in {f}/{len(rows)} (the rest: the enacted intention's own execution)")
     if do_sweep:
         srows, sok = sweep(brains)
         print(f"\noffsets {', '.join(f'{o:+g}' for o in OFFSETS)} cm x noise seeds 0-2 "

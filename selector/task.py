@@ -4,7 +4,8 @@ tests and checked by `python -m selector.report`).
 
 Tasks: `imitate` (enact the intention the partner showed, once it is the robot's turn),
 `complete` (enact the intention that reaches the shared goal among those sharing the partner's
-first primitive, decided as soon as that is seen; 000 Sec 5.1's anticipation at the bench) and
+first primitive, decided as soon as that is seen; Erlhagen 2014 Sec 5.1's anticipation at the
+bench) and
 `take_turns` (partner and robot take turns until every learned intention was shown once; the
 robot never repeats one that was done).
 """

@@ -1,5 +1,5 @@
-"""Amari fields: analytic checks (paper 000 Eq 4-9), regimes, decisions, multi-bump memory,
-couplings, forgetting (000 Eq 11) and YAML validation."""
+"""Amari fields: analytic checks (Erlhagen 2014 Eq 4-9), regimes, decisions, multi-bump memory,
+couplings, forgetting (Erlhagen 2014 Eq 11) and YAML validation."""
 
 from pathlib import Path
 

@@ -1,5 +1,5 @@
-"""The joint-action architecture in its scenarios (papers 000 Sec 5-6 and 001 Sec 5): each
-reproduces the papers' decisions; errors are caught as 001 says; emotion sets the task time;
+"""The joint-action architecture in its scenarios (Erlhagen 2014 Sec 5-6 and Silva 2016 Sec 5): each
+reproduces the papers' decisions; errors are caught as Silva 2016 says; emotion sets the task time;
 memory and the error checks are what make the difference; bad scenarios fail clearly."""
 
 import json
@@ -45,7 +45,7 @@ def test_scenario_reproduces_the_papers_decisions(runs, name):
 
 
 def test_anticipation_decides_before_the_partner_has_acted(runs):
-    tl = runs["s51_anticipation"]      # 000 Sec 5.1: the nut is chosen at the grasp
+    tl = runs["s51_anticipation"]      # Erlhagen 2014 Sec 5.1: the nut is chosen at the grasp
     first = tl["decisions"][0]
     assert first["action"] == "give_nut" and first["t"] < 4.5   # the grip lasts 0.5-4.5 s
     give2 = [d for d in tl["decisions"] if d["action"] == "give_nut"][1]
@@ -161,7 +161,7 @@ def test_templates_have_the_documented_regimes():
 
 
 def test_best_matching_facial_action_set_names_the_emotion():
-    # 001 Fig 5: 1+2 surprise; 1+2+26 still surprise (another set); 1+2+12 happiness
+    # Silva 2016 Fig 5: 1+2 surprise; 1+2+26 still surprise (another set); 1+2+12 happiness
     for aus, combo, emo in ((["AU1", "AU2"], "s1_2", "surprise"),
                             (["AU1", "AU2", "AU26"], "s1_2_26", "surprise"),
                             (["AU1", "AU2", "AU12"], "s1_2_12", "happiness"),
@@ -244,7 +244,7 @@ def test_decisions_survive_field_noise():
 
 
 def test_partner_holding_out_his_hand_gets_the_piece_he_needs():
-    # 000 Table 1 A2: the partner asks (holds out his hand); his next sub-goal is his wheel
+    # Erlhagen 2014 Table 1 A2: the partner asks (holds out his hand); his next sub-goal: his wheel
     cfg = ScenarioConfig(name="ask", world=WorldConfig(robot={"wheel": 1, "nut": 1},
                                                        achieved=["base", "wheel_R"]),
                          partner=[StepConfig(do="hold_out_hand", at=0.5),

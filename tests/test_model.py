@@ -1,4 +1,4 @@
-"""The MJCF matches the HOAP-3 numbers of DESIGN Sec 3 and follows the Menagerie layout."""
+"""The MJCF matches the HOAP-3 numbers of docs/design.md and follows the Menagerie layout."""
 
 import mujoco
 import numpy as np

@@ -1,5 +1,5 @@
-# Erlhagen & Bicho's joint-action architecture (paper 000 Fig 1, Table 1) with the emotion
-# extension of 001 (Fig 1, Appendix Tables 1-2), for the toy-vehicle assembly: wheels and nuts
+# Erlhagen & Bicho's joint-action architecture (Erlhagen 2014 Fig 1, Table 1) with the emotion
+# extension of Silva 2016 (Fig 1, Appendix Tables 1-2), for the toy-vehicle assembly: wheels and nuts
 # (lower section), columns 1-4 (middle), the top floor. Sub-goals with _R are the robot's side,
 # _H the partner's; columns 1 and 4 are the robot's, 2 and 3 the partner's, the top the partner's.
 #
@@ -14,11 +14,11 @@
 #             multi-bump: a remembered object outlives its input; vision erases it).
 # Time: one Euler step dt = 1 is 50 ms of the scenario (joint.py); tau 5 = 0.25 s.
 #
-# 000 Table 1 -> AEHA: A1 attach_wheel, A2 give_wheel, A3 receive_wheel, A4 attach_nut,
+# Erlhagen 2014 Table 1 -> AEHA: A1 attach_wheel, A2 give_wheel, A3 receive_wheel, A4 attach_nut,
 # A5 give_nut, A6 receive_nut, A7 request (one population per piece: request_wheel, ...),
 # A8 point_wheel, A9 point_nut; the middle section adds insert/receive/request/point for the
-# robot's columns 1 and 4, and the error responses warn_error (an anticipated error, 001
-# Exp 2-2) and order_correction (an executed error, 001 Exp 2-1).
+# robot's columns 1 and 4, and the error responses warn_error (an anticipated error, Silva 2016
+# Exp 2-2) and order_correction (an executed error, Silva 2016 Exp 2-1).
 name: joint_action
 dt: 1.0
 templates:
@@ -36,28 +36,28 @@ fields:
      populations: [above_wheel, side_wheel, above_nut, side_nut, above_col1, side_col1,
       above_col2, side_col2, above_col3, side_col3, above_col4, side_col4, above_top,
       side_top, reach, place_back, remove, hold_out_hand, idle]}
-  # observed face (001 Fig 5): a face is there
+  # observed face (Silva 2016 Fig 5): a face is there
   - {<<: *several, name: AOL_face, size: 10,
      populations: [face_detected]}
-  # observed facial action units / movement (001 Appendix Table 1)
+  # observed facial action units / movement (Silva 2016 Appendix Table 1)
   - {<<: *several, name: AOL_eyebrows, size: 30,
      populations: [AU1, AU2, AU4]}
-  # observed facial action units / movement (001 Appendix Table 1)
+  # observed facial action units / movement (Silva 2016 Appendix Table 1)
   - {<<: *several, name: AOL_eyes, size: 20,
      populations: [AU5, AU7]}
-  # observed facial action units / movement (001 Appendix Table 1)
+  # observed facial action units / movement (Silva 2016 Appendix Table 1)
   - {<<: *several, name: AOL_mouth, size: 60,
      populations: [AU9, AU12, AU15, AU20, AU25, AU26]}
-  # observed facial action units / movement (001 Appendix Table 1)
+  # observed facial action units / movement (Silva 2016 Appendix Table 1)
   - {<<: *several, name: AOL_movement, size: 20,
      populations: [head_high, hand_low]}
-  # action simulation of facial action sets: the AU combinations of 001 Appendix Table 2
+  # action simulation of facial action sets: the AU combinations of Silva 2016 Appendix Table 2
   - {<<: *decision, name: ASFA, size: 270,
      populations: [face, s4_12_25, s4_25, s9_15, s9, s4_9, s4_5_9, s4_5, s4_7, s4_head_high,
       s1_2_5_20_26, s4_20, s1_20, s5_hand_low, s1_4_15, s1_4, s1_15, s4_15,
       s1_hand_low, s15_hand_low, s1_2, s1_2_5, s1_2_26, s1_2_5_26, s12, s1_2_12,
       s12_26]}
-  # the partner's inferred emotional state (001)
+  # the partner's inferred emotional state (Silva 2016)
   - {<<: *decision, name: ESL, size: 70, tau: 10,
      populations: [neutral, happiness, sadness, anger, fear, surprise, disgust]}
   # objects in the robot's workspace (memory: occluded objects are remembered)
@@ -96,21 +96,21 @@ fields:
   # error in execution: a sub-goal achieved before its prerequisites
   - {<<: *decision, name: EML_execution, size: 70, tau: 10,
      populations: [nut_R, nut_H, col1, col2, col3, col4, top]}
-  # slow integrator: an execution error the partner persists in (001 Exp 3)
+  # slow integrator: an execution error the partner persists in (Silva 2016 Exp 3)
   - {<<: *decision, name: EML_persist, size: 10, tau: 160,
      populations: [error]}
-  # the robot's goal-directed hand action (000 Table 1, extended)
+  # the robot's goal-directed hand action (Erlhagen 2014 Table 1, extended)
   - {<<: *decision, name: AEHA, size: 200,
      populations: [attach_wheel, attach_nut, insert_col1, insert_col4, give_wheel, give_nut,
       receive_wheel, receive_nut, receive_col1, receive_col4, request_wheel,
       request_nut, request_col1, request_col4, point_wheel, point_nut, point_col1,
       point_col4, warn_error, order_correction]}
-  # the robot's facial expression (001)
+  # the robot's facial expression (Silva 2016)
   - {<<: *decision, name: AEFA, size: 30, tau: 10,
      populations: [neutral, happiness, anger]}
 connections:
   # face -> facial action sets: a full match gets 1.3, each AU outside a set takes 0.8 from it, so
-  # the best-matching set wins (001 Fig 5: 1+2 -> raise eyebrows; 1+2+26 -> raise eyebrows & mouth open)
+  # the best-matching set wins (Silva 2016 Fig 5: 1+2 -> raise eyebrows; 1+2+26 -> raise eyebrows & mouth open)
   - {source: AOL_face.face_detected, target: ASFA.face, weight: 1.3}
   - {source: AOL_eyebrows.AU1, target: ASFA, weight: -0.8}
   - {source: AOL_eyebrows.AU1, target: [ASFA.s1_20, ASFA.s1_4, ASFA.s1_15, ASFA.s1_hand_low, ASFA.s1_2], weight: 1.45}
@@ -166,7 +166,7 @@ connections:
   - {source: [ASFA.s1_2_5_20_26, ASFA.s4_20, ASFA.s1_20, ASFA.s5_hand_low], target: ESL.fear, weight: 1.3}
   - {source: [ASFA.s1_2, ASFA.s1_2_5, ASFA.s1_2_26, ASFA.s1_2_5_26], target: ESL.surprise, weight: 1.3}
   - {source: [ASFA.s4_12_25, ASFA.s4_25, ASFA.s9_15, ASFA.s9, ASFA.s4_9, ASFA.s4_5_9], target: ESL.disgust, weight: 1.3}
-  # observed grip -> simulated chain (000 Sec 5.1: an above grip is for attaching, a side grip for
+  # observed grip -> simulated chain (Erlhagen 2014 Sec 5.1: an above grip is for attaching, a side grip for
   # handing over); context: the objects the partner can reach and the sub-goals possible next
   - {source: AOL_hand.above_wheel, target: ASHA.insert_wheel, weight: 0.9}
   - {source: AOL_hand.side_wheel, target: ASHA.handover_wheel, weight: 0.9}
@@ -181,7 +181,7 @@ connections:
   - {source: AOL_hand.above_col4, target: ASHA.insert_col4, weight: 0.9}
   - {source: AOL_hand.side_col4, target: ASHA.handover_col4, weight: 0.9}
   - {source: [AOL_hand.above_top, AOL_hand.side_top], target: ASHA.place_top, weight: 0.9}
-  # a reach without a seen grip (000 Sec 5.2: behind the box) preshapes every chain; memory and
+  # a reach without a seen grip (Erlhagen 2014 Sec 5.2: behind the box) preshapes every chain; memory and
   # task knowledge decide
   - {source: AOL_hand.reach, target: ASHA, weight: 0.45}
   - {source: OML_partner.wheel, target: [ASHA.insert_wheel, ASHA.handover_wheel], weight: 0.3}
@@ -220,7 +220,7 @@ connections:
   - {source: ASHA.insert_col4, target: IL.insert_col4, weight: 1.3}
   - {source: ASHA.handover_col4, target: IL.give_col4, weight: 1.3}
   - {source: ASHA.place_top, target: IL.place_top, weight: 1.3}
-  # the assembly plan (000 Sec 4): what is done makes the next sub-goal possible; done is no longer next
+  # the assembly plan (Erlhagen 2014 Sec 4): what is done makes the next sub-goal possible; done is no longer next
   - {source: CSGL_done.base, target: [CSGL_next.wheel_R, CSGL_next.wheel_H], weight: 1.3}
   - {source: [CSGL_done.wheel_R], target: CSGL_next.nut_R, weight: 1.3}
   - {source: [CSGL_done.wheel_H], target: CSGL_next.nut_H, weight: 1.3}
@@ -238,9 +238,9 @@ connections:
   - {source: CSGL_done.col3, target: CSGL_next.col3, weight: -3.0}
   - {source: CSGL_done.col4, target: CSGL_next.col4, weight: -3.0}
   - {source: CSGL_done.top, target: CSGL_next.top, weight: -3.0}
-  # anticipation: the partner's inferred goal updates what comes next before it is done (000 Sec 5.1)
+  # anticipation: the partner's inferred goal updates what comes next before it is done (Erlhagen 2014 Sec 5.1)
   - {source: IL.attach_wheel, target: CSGL_next.nut_H, weight: 1.3}
-  # error in intention (Bicho et al. 2011; 000 Sec 6): an inferred goal drives its error population
+  # error in intention (Bicho et al. 2011; Erlhagen 2014 Sec 6): an inferred goal drives its error population
   # unless the sub-goal it achieves is possible next
   - {source: IL.attach_wheel, target: EML_intention.attach_wheel, weight: 1.3}
   - {source: CSGL_next.wheel_H, target: EML_intention.attach_wheel, weight: -2.0}
@@ -316,9 +316,9 @@ connections:
   - {source: [CSGL_done.col4], target: EML_execution.top, weight: -1.3}
   # an execution error the partner does not undo builds up slowly (tau 8 s)
   - {source: [EML_execution.nut_R, EML_execution.nut_H, EML_execution.col1, EML_execution.col2, EML_execution.col3, EML_execution.col4, EML_execution.top], target: EML_persist.error, weight: 1.3}
-  # a positive emotion switches the intention and means checks off (001 Sec 2, Exp 2-1)
+  # a positive emotion switches the intention and means checks off (Silva 2016 Sec 2, Exp 2-1)
   - {source: ESL.happiness, target: [EML_intention, EML_means], weight: -3.0}
-  # the robot's complementary action (000 Sec 5.1): serving the partner's inferred goal needs the goal,
+  # the robot's complementary action (Erlhagen 2014 Sec 5.1): serving the partner's inferred goal needs the goal,
   # the sub-goal and the part at hand (biased 0.45 vs 0.4 towards the partner's sub-tasks);
   # its own sub-tasks need the partner to be idle (it takes the initiative when he hesitates)
   - {source: CSGL_next.wheel_R, target: AEHA.attach_wheel, weight: 0.4}
@@ -353,7 +353,7 @@ connections:
   - {source: OML_partner.col4, target: AEHA.receive_col4, weight: 0.3}
   - {source: CSGL_next.col4, target: AEHA.receive_col4, weight: 0.3}
   # requesting / pointing at a piece the robot needs from the partner's side; a surprised partner
-  # gets a pointing gesture instead of a request (001 Exp 3)
+  # gets a pointing gesture instead of a request (Silva 2016 Exp 3)
   - {source: CSGL_next.wheel_R, target: AEHA.request_wheel, weight: 0.4}
   - {source: OML_partner.wheel, target: AEHA.request_wheel, weight: 0.4}
   - {source: OML_robot.wheel, target: AEHA.request_wheel, weight: -0.8}
@@ -387,9 +387,9 @@ connections:
   - {source: AOL_hand.idle, target: AEHA.request_col4, weight: 0.4}
   - {source: ESL.surprise, target: AEHA.point_col4, weight: 0.5}
   - {source: ESL.surprise, target: [AEHA.request_wheel, AEHA.request_nut, AEHA.request_col1, AEHA.request_col4], weight: -0.8}
-  # an angry partner does not want what the robot offers (001 Exp 1-2)
+  # an angry partner does not want what the robot offers (Silva 2016 Exp 1-2)
   - {source: ESL.anger, target: [AEHA.give_wheel, AEHA.give_nut], weight: -1.5}
-  # error monitoring biases the choice (000 Sec 6): an error suppresses every action (-1, the
+  # error monitoring biases the choice (Erlhagen 2014 Sec 6): an error suppresses every action (-1, the
   # prepotent complementary one included) and excites a corrective one (+2.3, net 1.3): pointing
   # at the piece already there, a warning, an order to undo
   - {source: [EML_intention.attach_wheel, EML_intention.give_wheel, EML_intention.attach_nut, EML_intention.give_nut, EML_intention.insert_col1, EML_intention.give_col1, EML_intention.insert_col2, EML_intention.give_col2, EML_intention.insert_col3, EML_intention.give_col3, EML_intention.insert_col4, EML_intention.give_col4, EML_intention.place_top, EML_means.above_wheel, EML_means.side_wheel, EML_means.above_nut, EML_means.side_nut, EML_means.above_col1, EML_means.side_col1, EML_means.above_col2, EML_means.side_col2, EML_means.above_col3, EML_means.side_col3, EML_means.above_col4, EML_means.side_col4, EML_means.above_top, EML_means.side_top, EML_execution.nut_R, EML_execution.nut_H, EML_execution.col1, EML_execution.col2, EML_execution.col3, EML_execution.col4, EML_execution.top], target: AEHA, weight: -1.0}
@@ -401,7 +401,7 @@ connections:
   - {source: [EML_means.above_wheel, EML_means.side_wheel, EML_means.above_nut, EML_means.side_nut, EML_means.above_col1, EML_means.side_col1, EML_means.above_col2, EML_means.side_col2, EML_means.above_col3, EML_means.side_col3, EML_means.above_col4, EML_means.side_col4, EML_means.above_top, EML_means.side_top], target: AEHA.warn_error, weight: 2.3}
   - {source: [EML_execution.nut_R, EML_execution.nut_H, EML_execution.col1, EML_execution.col2, EML_execution.col3, EML_execution.col4, EML_execution.top], target: AEHA.order_correction, weight: 2.3}
   # the robot's face: neutral at rest (joint.py feeds a constant 1.1), happy with a happy partner
-  # (contagion), angry at a partner who persists in an error while angry (001 Exp 3)
+  # (contagion), angry at a partner who persists in an error while angry (Silva 2016 Exp 3)
   - {source: ESL.happiness, target: AEFA.happiness, weight: 1.4}
   - {source: ESL.happiness, target: AEFA.neutral, weight: -1.0}
   - {source: ESL.anger, target: AEFA.anger, weight: 0.6}

@@ -1,4 +1,4 @@
-# The selector (the toolkit's design, Sec 8): Erlhagen & Bicho's joint-action layers (paper 000
+# The selector (the toolkit's design, Sec 8): Erlhagen & Bicho's joint-action layers (Erlhagen 2014
 # Sec 3-5: AOL, ASL, IL, CSGL/OML as memory, AEL, EML) over the HOAP-3's learned MTRNN
 # intentions at the bench. Expanded by selector/architecture.py for the loaded model:
 #   - a populations entry `$intentions` stands for the model's action list (e.g. RK, UK, UL),
@@ -31,33 +31,33 @@ templates:
                    kernel: {kind: mexican_hat, A: 2.5, sigma: 2, A_inh: 1.2, sigma_inh: 5,
                             w_inhib: 0, cutoff: 6}}
 fields:
-  # what the robot sees the partner do (000 AOL): its first primitive, as the evidence shows
+  # what the robot sees the partner do (Erlhagen 2014 AOL): its first primitive, as the evidence shows
   # it, and its hand at the block's side (only K goes there)
   - {<<: *decision, name: AOL_first, size: 20, populations: [$first]}
   - {<<: *decision, name: AOL_side, size: 10, populations: [side]}
-  # action simulation: the partner's intention (000 ASL), one winner, fed by the posterior
+  # action simulation: the partner's intention (Erlhagen 2014 ASL), one winner, fed by the posterior
   - {<<: *decision, name: ASL, size: 40, populations: [$intentions]}
   # no learned intention explains what the partner does (a memory once seen)
   - {<<: *memory, name: NOVEL, size: 10, populations: [novel]}
-  # the partner's goal (000 IL): where the inferred intention leads
+  # the partner's goal (Erlhagen 2014 IL): where the inferred intention leads
   - {<<: *decision, name: IL, size: 30, populations: [$goals]}
   # the shared task goal, and the task
   - {<<: *decision, name: GOAL, size: 30, populations: [$goals]}
   - {<<: *decision, name: TASK, size: 30, populations: [imitate, complete, take_turns]}
   - {<<: *decision, name: TURN, size: 10, populations: [robot]}
-  # memory of what has been done (000 CSGL's achieved sub-goals): goals and intentions
+  # memory of what has been done (Erlhagen 2014 CSGL's achieved sub-goals): goals and intentions
   - {<<: *memory, name: DONE, size: 30, populations: [$goals]}
   - {<<: *memory, name: DONE_act, size: 40, populations: [$intentions]}
-  # what the task says the robot should do next (000's CSGL_next, one field per task so that a
+  # what the task says the robot should do next (Erlhagen 2014's CSGL_next, one field per task so that a
   # task's sources never add up in another's): imitate the partner's intention, complete the
   # partner's first primitive toward the shared goal, or take a turn with one not yet done
   - {<<: *decision, name: IMITATE, size: 40, populations: [$intentions]}
   - {<<: *decision, name: COMPLETE, size: 40, populations: [$intentions]}
   - {<<: *decision, name: TURNS, size: 40, populations: [$intentions]}
-  # action monitoring (000 Sec 5.2, 001 EML): an error in intention when the partner's goal
+  # action monitoring (Erlhagen 2014 Sec 5.2, Silva 2016 EML): an error in intention when the partner's goal
   # contradicts the shared goal
   - {<<: *decision, name: EML, size: 30, populations: [$goals]}
-  # action execution (000 AEL): the intention the robot enacts, or a warning
+  # action execution (Erlhagen 2014 AEL): the intention the robot enacts, or a warning
   - {<<: *decision, name: AEL, size: 50, populations: [$intentions, warn]}
 connections:
   - {for: [a], only: {second: K}, source: AOL_side.side, target: ASL.$a, weight: 0.8}
@@ -67,7 +67,7 @@ connections:
   - {source: TASK.imitate, target: IMITATE, weight: 0.4}
   - {for: [a], source: ASL.$a, target: IMITATE.$a, weight: 0.4}
   - {source: TURN.robot, target: IMITATE, weight: 0.4}
-  # completion (000 Sec 5.1's anticipation): the intention that reaches the shared goal among
+  # completion (Erlhagen 2014 Sec 5.1's anticipation): the intention that reaches the shared goal among
   # those that share the partner's first primitive, decided as soon as that is seen
   - {source: TASK.complete, target: COMPLETE, weight: 0.4}
   - {for: [a, g], when: reaches, source: GOAL.$g, target: COMPLETE.$a, weight: 0.4}

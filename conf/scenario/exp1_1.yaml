@@ -1,6 +1,6 @@
-# Paper 001 Sec 5.1, Scenario 1-1 (Fig 6, 8a, 9a): a neutral partner.
+# Silva 2016 Sec 5.1, Scenario 1-1 (Fig 6, 8a, 9a): a neutral partner.
 name: exp1_1
-paper: "001 Exp 1-1, Fig 6, 8a, 9a"
+paper: "Silva 2016 Exp 1-1, Fig 6, 8a, 9a"
 description: >-
   Nuts on the robot's side; wheels, columns and the top on the partner's. The partner grips a
   wheel: the robot infers he will insert it and hands him a nut, which he accepts and inserts.

@@ -1,6 +1,6 @@
-# Paper 001 Sec 5.1, Scenario 1-2 (Fig 7, 8b, 9b): the partner is angry at the offered nut.
+# Silva 2016 Sec 5.1, Scenario 1-2 (Fig 7, 8b, 9b): the partner is angry at the offered nut.
 name: exp1_2
-paper: "001 Exp 1-2, Fig 7, 8b, 9b"
+paper: "Silva 2016 Exp 1-2, Fig 7, 8b, 9b"
 description: >-
   As 1-1, but the partner has a nut of his own, hidden from the robot. He grips a wheel: the
   robot decides to give him a nut and says so; he shows anger (AU 4 + 5). The robot understands

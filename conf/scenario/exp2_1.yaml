@@ -1,7 +1,7 @@
-# Paper 001 Sec 5.2, Scenario 2-1 (Fig 10, 12a, 13a): a happy partner's error is caught only
+# Silva 2016 Sec 5.2, Scenario 2-1 (Fig 10, 12a, 13a): a happy partner's error is caught only
 # once it is done.
 name: exp2_1
-paper: "001 Exp 2-1, Fig 10, 12a, 13a"
+paper: "Silva 2016 Exp 2-1, Fig 10, 12a, 13a"
 description: >-
   The lower section is built; the columns go in the order 1, 2, 3, 4 (1 and 4 by the robot).
   The robot asks for column 1; the happy partner ignores it and plugs column 3. A happy partner

@@ -1,7 +1,7 @@
-# Paper 001 Sec 5.2, Scenario 2-2 (Fig 11, 12b, 13b): a fearful partner's error is foreseen at
+# Silva 2016 Sec 5.2, Scenario 2-2 (Fig 11, 12b, 13b): a fearful partner's error is foreseen at
 # the grasp, as an error in intention.
 name: exp2_2
-paper: "001 Exp 2-2, Fig 11, 12b, 13b"
+paper: "Silva 2016 Exp 2-2, Fig 11, 12b, 13b"
 description: >-
   As 2-1, but the partner is afraid (AU 1 + 20). A negative emotion keeps every error check on:
   as soon as he grips column 3 to plug it, the robot infers the goal, finds it is not a

@@ -1,6 +1,6 @@
-# Paper 001 Sec 5.3, Experiment 3 (Fig 14-20): an angry partner persists in an error.
+# Silva 2016 Sec 5.3, Experiment 3 (Fig 14-20): an angry partner persists in an error.
 name: exp3
-paper: "001 Exp 3, Fig 14-20"
+paper: "Silva 2016 Exp 3, Fig 14-20"
 description: >-
   As 2-2 with an angry partner (AU 4 + 7). The robot asks for column 1; he grips column 3: the
   robot warns him (error in intention). He plugs it anyway: the robot orders the correction

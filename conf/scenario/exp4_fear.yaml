@@ -1,7 +1,7 @@
-# Paper 001 Sec 5.4, Experiment 4 (Table 1): the lower section with a fear partner (paper:
+# Silva 2016 Sec 5.4, Experiment 4 (Table 1): the lower section with a fear partner (paper:
 # Scenario 4-1, 2 min 55 s).
 name: exp4_fear
-paper: "001 Exp 4 Table 1, Scenario 4-1, 2 min 55 s"
+paper: "Silva 2016 Exp 4 Table 1, Scenario 4-1, 2 min 55 s"
 description: >-
   The lower section (wheels and nuts) with the partner's face fear throughout; the inferred
   emotion sets the robot's tempo (slower, with more explanation, for fear; faster for

@@ -1,7 +1,7 @@
-# Paper 001 Sec 5.4, Experiment 4 (Table 1): the lower section with a happy partner (paper:
+# Silva 2016 Sec 5.4, Experiment 4 (Table 1): the lower section with a happy partner (paper:
 # Scenario 4-3, 1 min 50 s).
 name: exp4_happy
-paper: "001 Exp 4 Table 1, Scenario 4-3, 1 min 50 s"
+paper: "Silva 2016 Exp 4 Table 1, Scenario 4-3, 1 min 50 s"
 description: >-
   The lower section (wheels and nuts) with the partner's face happy throughout; the inferred
   emotion sets the robot's tempo (slower, with more explanation, for fear; faster for

@@ -1,7 +1,7 @@
-# Paper 001 Sec 5.4, Experiment 4 (Table 1): the lower section with a neutral partner (paper:
+# Silva 2016 Sec 5.4, Experiment 4 (Table 1): the lower section with a neutral partner (paper:
 # Scenario 4-2, 2 min 30 s).
 name: exp4_neutral
-paper: "001 Exp 4 Table 1, Scenario 4-2, 2 min 30 s"
+paper: "Silva 2016 Exp 4 Table 1, Scenario 4-2, 2 min 30 s"
 description: >-
   The lower section (wheels and nuts) with the partner's face neutral throughout; the inferred
   emotion sets the robot's tempo (slower, with more explanation, for fear; faster for

@@ -1,7 +1,7 @@
-# Paper 001 Sec 5.5, Experiment 5 (Fig 21): the whole construction while the partner's emotion
+# Silva 2016 Sec 5.5, Experiment 5 (Fig 21): the whole construction while the partner's emotion
 # shifts from fear to neutral to happiness.
 name: exp5
-paper: "001 Exp 5, Fig 21"
+paper: "Silva 2016 Exp 5, Fig 21"
 description: >-
   The whole toy vehicle: wheels, nuts, the four columns in order, the top. The partner starts
   afraid (the robot moves slowly and explains more), is neutral once the wheels are on, and

@@ -1,7 +1,7 @@
-# Paper 000 Sec 6 (action monitoring, Bicho et al. 2011): the partner wants to hand the robot a
+# Erlhagen 2014 Sec 6 (action monitoring, Bicho et al. 2011): the partner wants to hand the robot a
 # nut, but a nut is already attached on the robot's side.
 name: nut_conflict
-paper: "000 Sec 6"
+paper: "Erlhagen 2014 Sec 6"
 description: >-
   The robot's wheel and nut are on, the partner's wheel too. The partner grips his nut from the
   side, to hand it over: the prepotent complementary act, receiving the nut, is suppressed by

@@ -1,7 +1,7 @@
-# Paper 000 Sec 5.1 (Fig 4-5): selection based on an anticipatory model of action observation
+# Erlhagen 2014 Sec 5.1 (Fig 4-5): selection based on an anticipatory model of action observation
 # and shared task knowledge. Wheels on the partner's side, nuts on the robot's.
 name: s51_anticipation
-paper: "000 Sec 5.1, Fig 4-5"
+paper: "Erlhagen 2014 Sec 5.1, Fig 4-5"
 description: >-
   The partner grips a wheel from above: the robot infers he will attach it and decides to give
   him a nut (the part he needs next). He puts the wheel back and hesitates: the robot takes the

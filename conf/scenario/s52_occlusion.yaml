@@ -1,6 +1,6 @@
-# Paper 000 Sec 5.2 (Fig 6-8): understanding partially occluded actions.
+# Erlhagen 2014 Sec 5.2 (Fig 6-8): understanding partially occluded actions.
 name: s52_occlusion
-paper: "000 Sec 5.2, Fig 6-8"
+paper: "Erlhagen 2014 Sec 5.2, Fig 6-8"
 description: >-
   One wheel and both nuts lie on the robot's side, the other wheel on the partner's. A box
   hides the partner's wheel; the robot remembers it (OML). The partner's hand disappears behind

@@ -2,7 +2,7 @@
 # partner knocks the block over and the shared goal is lost.
 name: error_left_no_monitor
 description: as error_left with EML knocked out, the block is knocked over
-paper: "000 Sec 5.2 (error monitoring), lesioned"
+paper: "Erlhagen 2014 Sec 5.2 (error monitoring), lesioned"
 task: complete
 goal: left
 knockout: [EML]

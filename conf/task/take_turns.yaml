@@ -3,7 +3,7 @@
 # done yet (DONE_act's memory inhibits the rest), the earlier learned first: RK, then RL.
 name: take_turns
 description: turns until each learned intention was shown once; the robot never repeats one
-paper: "ours: 000 CSGL's memory of achieved sub-goals, at the bench"
+paper: "ours: Erlhagen 2014 CSGL's memory of achieved sub-goals, at the bench"
 task: take_turns
 needs: [RL]
 partner: [{does: UK}, {does: UL}]
