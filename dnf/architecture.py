@@ -142,6 +142,18 @@ class Architecture:
         out[self.slices[fname]] = amplitude * f.k * torch.exp(-d2 / (2 * sig**2))
         return out
 
+    def apply_inputs(self, want: dict[str, tuple[str, float]]) -> None:
+        """Make the named inputs `want` ({name: (target, amplitude)}) the ones in force, among
+        those set through this method: the others are switched off, and only the changed ones
+        are set again (a step's inputs rarely change)."""
+        for name in [n for n in self._applied if n not in want]:
+            self.set_input(name, None)
+            del self._applied[name]
+        for name, v in want.items():
+            if self._applied.get(name) != v:
+                self.set_input(name, v[0], v[1])
+                self._applied[name] = v
+
     def set_input(self, name: str, target: str | None, amplitude: float = 0.0,
                   sigma: float | None = None) -> None:
         """Named external input (switch it off with amplitude 0 or target None)."""
@@ -158,6 +170,7 @@ class Architecture:
         self.u = self.h0.clone()
         self.h = self.h0.clone()
         self.inputs: dict[str, torch.Tensor] = {}
+        self._applied: dict[str, tuple[str, float]] = {}
         self.S_ext = torch.zeros(self.N, dtype=self.dtype)
         self.t = 0.0
         # preallocated buffers and their per-bank views: a step allocates nothing

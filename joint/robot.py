@@ -95,7 +95,6 @@ def verb_part(action: str) -> tuple[str, str | None]:
 class Robot:
     def __init__(self, arch: Architecture, world: World, partner: Partner, cfg: RobotConfig):
         self.arch, self.world, self.partner, self.cfg = arch, world, partner, cfg
-        self.applied: dict[str, tuple[str, float]] = {}
         self.decisions: list[dict] = []
         self.done: list[dict] = []
         self.errors: list[dict] = []
@@ -136,13 +135,7 @@ class Robot:
         for a, until in self.cos_until.items():
             if t < until:
                 want[f"cos.{a}"] = (f"AEHA.{a}", -c.cos)
-        for name in [n for n in self.applied if n not in want]:
-            self.arch.set_input(name, None)
-            del self.applied[name]
-        for name, v in want.items():
-            if self.applied.get(name) != v:
-                self.arch.set_input(name, v[0], v[1])
-                self.applied[name] = v
+        self.arch.apply_inputs(want)
 
     # -- decision and action ------------------------------------------------------------------
     def tempo(self) -> TempoConfig:

@@ -16,10 +16,11 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from joint.scenario import merged
 from mtrnn.checkpoint import json_path
 from runio.atomic import write_json
 from runio.checks import nonfinite
-from selector.loop import Bench, LoopConfig, merged
+from selector.loop import Bench, LoopConfig
 from selector.task import TaskConfig
 
 ROOT = Path(__file__).resolve().parent.parent

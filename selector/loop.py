@@ -33,6 +33,7 @@ import torch
 
 from dnf.architecture import Architecture
 from dnf.config import ArchitectureConfig
+from joint.scenario import merged
 from mtrnn.brain import Brain
 from mtrnn.evidence import EvidenceConfig, IntentionEvidence
 from mtrnn.execute import (
@@ -126,7 +127,6 @@ class Bench:
         self.demo = Demonstrator(self.env)
         self.evidence = IntentionEvidence(brain, self.cfg.evidence)
         self.t = 0                            # control steps since the start
-        self.applied: dict[str, tuple[str, float]] = {}
         self.candidate: tuple[str | None, int] = (None, 0)
         self.decision: str | None = None
         self.tl = {"task": task.name, "kind": task.task, "goal": task.goal or None,
@@ -139,15 +139,6 @@ class Bench:
         self.fields_hist: list[torch.Tensor] = []
 
     # -- the fields ---------------------------------------------------------------------------
-    def set_inputs(self, want: dict[str, tuple[str, float]]) -> None:
-        for name in [n for n in self.applied if n not in want]:
-            self.arch.set_input(name, None)
-            del self.applied[name]
-        for name, v in want.items():
-            if self.applied.get(name) != v:
-                self.arch.set_input(name, v[0], v[1])
-                self.applied[name] = v
-
     def base_inputs(self) -> dict[str, tuple[str, float]]:
         on = self.cfg.on
         w = {f"task.{self.task.task}": (f"TASK.{self.task.task}", on)}
@@ -163,7 +154,7 @@ class Bench:
             # said: the warning's CoS; the error it answered is handled
             want = {**want, "said.warn": ("AEL.warn", -self.cfg.on),
                     "said.error": ("EML", -self.cfg.on)}
-        self.set_inputs(want)
+        self.arch.apply_inputs(want)
         for _ in range(self.cfg.substeps):
             self.arch.step()
         self.fields_hist.append(self.arch.u.clone())
@@ -356,14 +347,6 @@ class Bench:
         history = {"fields": {n: h[:, s].numpy().copy() for n, s in self.arch.slices.items()},
                    "qpos": np.asarray(self.qpos_hist), "classes": np.asarray(self.classes_hist)}
         return self.tl, history
-
-
-def merged(seq: list[str]) -> list[str]:
-    out: list[str] = []
-    for s in seq:
-        if not out or out[-1] != s:
-            out.append(s)
-    return out
 
 
 def check(tl: dict, task: TaskConfig) -> dict[str, bool]:
