@@ -118,12 +118,8 @@ class History:
         return int(idx[0]) + 1 if len(idx) else None
 
     def primitive_posterior(self, half: int) -> dict[str, np.ndarray]:
-        """Posterior of each first (half 0) or second (half 1) primitive over time: the sum
-        over the intentions that have it."""
-        out: dict[str, np.ndarray] = {}
-        for i, a in enumerate(self.actions):
-            out[a[half]] = out.get(a[half], 0) + self.posterior[:, i]
-        return out
+        """`primitive_posterior` over time: (T,) per primitive."""
+        return primitive_posterior(self.posterior.T, self.actions, half)
 
     def to_dict(self) -> dict:
         return {"actions": self.actions, "step_kl": self.step_kl.round(5).tolist(),
@@ -221,6 +217,15 @@ class IntentionEvidence:
         return History(self.actions, arr(self.kl_hist), arr(self.nll_hist),
                        arr(self.post_hist), np.array(self.gain_hist),
                        np.array(self.unexplained_hist), self.cfg)
+
+
+def primitive_posterior(posterior, actions: list[str], half: int) -> dict:
+    """Evidence for each first (half 0) or second (half 1) primitive: the posterior summed over
+    the intentions that have it (`posterior` indexed by intention first)."""
+    out: dict = {}
+    for p, a in zip(posterior, actions, strict=True):
+        out[a[half]] = out.get(a[half], 0) + p
+    return out
 
 
 def run(brain: Brain, P: np.ndarray, Vd: np.ndarray, Vv: np.ndarray,

@@ -15,7 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import torch
 
 from mtrnn.brain import Brain
@@ -86,13 +85,4 @@ def intentions(brain: Brain, goal_cfgs: dict[str, GoalConfig] | None = None,
         out.append(Intention(a, a[0], a[1],
                              [g for g, c in goal_cfgs.items() if reaches(a, c, taught[a])],
                              brain.is_of(a), brain.lengths[a], int(mid)))
-    return out
-
-
-def primitive_posterior(posterior: np.ndarray, names: list[str], half: int) -> dict[str, float]:
-    """Evidence for each first (half 0) or second (half 1) primitive: the summed posterior of
-    the intentions that have it."""
-    out: dict[str, float] = {}
-    for p, a in zip(posterior, names, strict=True):
-        out[a[half]] = out.get(a[half], 0.0) + float(p)
     return out

@@ -35,7 +35,7 @@ from dnf.architecture import Architecture
 from dnf.config import ArchitectureConfig
 from joint.scenario import merged
 from mtrnn.brain import Brain
-from mtrnn.evidence import EvidenceConfig, IntentionEvidence
+from mtrnn.evidence import EvidenceConfig, IntentionEvidence, primitive_posterior
 from mtrnn.execute import (
     DECODE,
     FEEDBACK,
@@ -50,7 +50,7 @@ from robots.demonstrator import Demonstrator
 from robots.env import EnvConfig, Hoap3Env
 from robots.goal import reached
 from robots.outcome import judge, tilt_deg
-from selector.intentions import Intention, goals, intentions, primitive_posterior
+from selector.intentions import Intention, goals, intentions
 from selector.perception import hand_at_side
 from selector.task import TaskConfig
 
@@ -245,7 +245,7 @@ class Bench:
         w = {f"asl.{a}": (f"ASL.{a}", g * float(p)) for a, p in zip(names, r.posterior,
                                                                      strict=True)}
         for prim, p in primitive_posterior(r.posterior, names, 0).items():
-            w[f"aol.{prim}"] = (f"AOL_first.{prim}", g * p)
+            w[f"aol.{prim}"] = (f"AOL_first.{prim}", g * float(p))
         if r.novel:
             w["novel"] = ("NOVEL.novel", on)
         return w
