@@ -21,9 +21,9 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from conf_choice import check_overrides
 from joint.app import JointApp, run_app, validate
 from runio.cli import guarded
+from runio.overrides import check_overrides
 
 ConfigStore.instance().store(name="joint_schema", node=JointApp)
 

@@ -23,8 +23,8 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from conf_choice import check_overrides
 from runio.cli import guarded
+from runio.overrides import check_overrides
 from selector.app import PartnerApp, run_app, validate
 
 ConfigStore.instance().store(name="partner_schema", node=PartnerApp)

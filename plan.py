@@ -19,9 +19,9 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from conf_choice import check_overrides
 from mtrnn.plan_app import PlanApp, run, validate
 from runio.cli import guarded
+from runio.overrides import check_overrides
 
 ConfigStore.instance().store(name="plan_schema", node=PlanApp)
 

@@ -24,9 +24,9 @@ from hydra.core.config_store import ConfigStore  # noqa: E402
 from hydra.core.hydra_config import HydraConfig  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
-from conf_choice import check_overrides  # noqa: E402
 from mtrnn.app import TrainApp, run, validate  # noqa: E402
 from runio.cli import guarded  # noqa: E402
+from runio.overrides import check_overrides  # noqa: E402
 
 ConfigStore.instance().store(name="train_schema", node=TrainApp)
 

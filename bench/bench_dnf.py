@@ -13,16 +13,15 @@ on), and the scenario's simulated seconds per wall second with the robot loop.
 
 from __future__ import annotations
 
-import sys
 import time
 from pathlib import Path
 
 import torch
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+from dnf import Architecture, ArchitectureConfig, FieldConfig, KernelConfig, load
+from runio.process import flush_denormals
 
-from dnf import Architecture, ArchitectureConfig, FieldConfig, KernelConfig, load  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def rate(arch: Architecture, n: int) -> float:
@@ -33,6 +32,7 @@ def rate(arch: Architecture, n: int) -> float:
 
 
 def main() -> None:
+    flush_denormals()        # as the toolkit's commands run (runio.process)
     torch.set_num_threads(1)
     k = KernelConfig(A=3.0, sigma=3.0, w_inhib=0.8)
     shared = Architecture(ArchitectureConfig(fields=[

@@ -11,22 +11,22 @@ measured in the same run, and prints the plans found.
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+from mtrnn.brain import Brain
+from mtrnn.planner import PlannerConfig, goal_of, grid_starts, search
+from robots.goal import GoalConfig, goal_observation
+from runio.process import flush_denormals
 
-from mtrnn.plan_app import load_brain  # noqa: E402
-from mtrnn.planner import PlannerConfig, goal_of, grid_starts, search  # noqa: E402
-from robots.goal import GoalConfig, goal_observation  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def main() -> None:
+    flush_denormals()        # as the toolkit's commands run (runio.process)
     ap = argparse.ArgumentParser()
     ap.add_argument("--checkpoint", default=str(ROOT / "tests" / "data" / "regression"))
-    brain = load_brain(ap.parse_args().checkpoint)
+    brain = Brain.from_run(ap.parse_args().checkpoint)
     goal = goal_of(goal_observation(GoalConfig()), brain)
     cfg = PlannerConfig()
     one = search(brain, goal, PlannerConfig(starts=1))

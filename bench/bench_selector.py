@@ -15,10 +15,11 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from mtrnn.brain import Brain
 from mtrnn.evidence import IntentionEvidence
-from mtrnn.plan_app import load_brain
 from robots.demonstrator import Demonstrator
 from robots.env import Hoap3Env
+from runio.process import flush_denormals
 from selector.architecture import build
 from selector.intentions import goals, intentions
 from selector.loop import Bench, LoopConfig
@@ -41,12 +42,13 @@ def evidence_per_step(brain, frames, repeats: int) -> float:
 
 
 def main() -> None:
+    flush_denormals()        # as the toolkit's commands run (runio.process)
     ap = argparse.ArgumentParser()
     ap.add_argument("--checkpoint", default=str(ROOT / "tests" / "data" / "imitation"))
     ap.add_argument("--repeats", type=int, default=3)
     a = ap.parse_args()
     torch.set_num_threads(1)
-    brain = load_brain(a.checkpoint)
+    brain = Brain.from_run(a.checkpoint)
     print(f"model {a.checkpoint}: {len(brain.actions)} intentions {brain.actions}; "
           f"torch threads 1")
 

@@ -10,7 +10,6 @@ physics measured in the same run as the baseline.
 
 from __future__ import annotations
 
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -18,10 +17,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from robots.env import Hoap3Env  # noqa: E402
-from robots.record import record  # noqa: E402
+from robots.env import Hoap3Env
+from robots.record import record
+from runio.process import flush_denormals
 
 
 def sim_speed(steps: int = 600) -> tuple[float, float]:
@@ -43,6 +41,7 @@ def sim_speed(steps: int = 600) -> tuple[float, float]:
 
 
 def main() -> None:
+    flush_denormals()        # as the toolkit's commands run (runio.process)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         index = record(Path(tmp) / "demos", verbose=False)

@@ -21,6 +21,7 @@ from joint.partner import AUS, Partner, StepConfig
 from joint.robot import Robot, RobotConfig
 from joint.world import SECTIONS, World, WorldConfig
 from runio.checks import build
+from runio.process import flush_denormals
 
 ROOT = Path(__file__).resolve().parent.parent
 ARCHITECTURE = ROOT / "conf" / "dnf" / "joint_action.yaml"
@@ -154,6 +155,7 @@ def run(cfg: ScenarioConfig, robot_cfg: RobotConfig | None = None,
         arch_cfg: ArchitectureConfig | None = None, dt_s: float = 0.05, seed: int = 0,
         record: bool = True) -> tuple[dict, dict[str, np.ndarray] | None]:
     t0 = time.perf_counter()
+    flush_denormals()
     arch_cfg = arch_cfg or load(ARCHITECTURE)
     robot_cfg = robot_cfg or RobotConfig()
     problems = cfg.validate(arch_cfg) + robot_cfg.validate() + \

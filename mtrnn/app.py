@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from mtrnn.backends import backend_problems, device_problems, resolve
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError, json_path
 from mtrnn.data import MODALITIES, make_batch
@@ -46,6 +47,7 @@ from robots.outcome import ACTIONS
 from runio.atomic import write_json
 from runio.checks import is_int, is_real, nonfinite, show
 from runio.cli import append_log
+from runio.process import flush_denormals
 
 
 @dataclass
@@ -81,6 +83,10 @@ class TrainApp:
     resume_dir: str | None = None   # default for resume=true: outputs/latest
     init_from: str | None = None    # continue training a finished run (e.g. outputs/latest)
     dtype: str = "float32"
+    # where the training pass runs (mtrnn.backends): auto is numba on the CPU, torch
+    # (autograd) on any other device; the trained model is brought back to the CPU
+    backend: str = "auto"
+    device: str = "cpu"
     # torch threads for the whole run: float sums (and so the trained model) depend on the
     # thread count, so it is fixed rather than taken from the machine (see README)
     threads: int = 2
@@ -94,7 +100,7 @@ class TrainApp:
 
 def validate(cfg: TrainApp) -> list[str]:
     """Every problem of a training config, each naming its key (checked before Hydra makes a
-    run directory: `conf_choice.check_overrides`, and again by `run`)."""
+    run directory: `runio.overrides.check_overrides`, and again by `run`)."""
     problems = nonfinite(cfg)
     if problems:
         return problems
@@ -165,6 +171,12 @@ def validate(cfg: TrainApp) -> list[str]:
             problems.append(f"{key} {src!r}: no checkpoint there")
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
+    problems += device_problems("device", cfg.device)
+    problems += backend_problems("backend", cfg.backend, cfg.device)
+    if cfg.loop.shards > 1 and resolve(cfg.backend, cfg.device) != "numba" \
+            and not backend_problems("backend", cfg.backend, cfg.device):
+        problems.append(f"loop.shards {cfg.loop.shards} splits the batch over processes of the "
+                        "numba backend; the torch backend runs it whole (loop.shards=1)")
     return problems
 
 
@@ -185,6 +197,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         raise ValueError("; ".join(problems))
     run_dir = Path(run_dir)
     torch.set_num_threads(cfg.threads)
+    flush_denormals()
     torch.manual_seed(cfg.seed)
     dtype = getattr(torch, cfg.dtype)
     demos = [d for d in load_demos(cfg.data.root, actions=tuple(cfg.data.actions),
@@ -242,20 +255,22 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         history = resume_meta["history"]
     try:
         history = train_loop(brain, batch, cfg.optim, cfg.loop, start, opt_t, history,
-                             on_log, on_checkpoint)
+                             on_log, on_checkpoint, cfg.backend, cfg.device)
     except TrainingDiverged as e:
         writer.close()
         kept = (f"the last good checkpoint, epoch {saved['epoch']}, is kept in {ckpt}"
                 if saved["epoch"] is not None else "no checkpoint was written")
         raise TrainingDiverged(f"{e}; {kept}") from None
     mse, by_mod = final_mse(brain, batch)
-    log(f"trained {len(history['loss'])} epochs in {history['wall_s']:.1f} s: MSE {mse:.6f} "
+    log(f"trained {len(history['loss'])} epochs in {history['wall_s']:.1f} s "
+        f"({resolve(cfg.backend, cfg.device)} backend on {cfg.device}): MSE {mse:.6f} "
         f"(paper 0.000733; first reached at epoch {history['epoch_at_target']})")
     summary = {
         "mse": mse, "mse_by_modality": by_mod, "epochs": len(history["loss"]),
         "wall_s": history["wall_s"], "epoch_at_target": history["epoch_at_target"],
         "wall_s_at_target": history.get("wall_s_at_target"),
         "target_mse": cfg.loop.target_mse, "actions": brain.actions,
+        "backend": resolve(cfg.backend, cfg.device), "device": cfg.device, "dtype": cfg.dtype,
         "init_from": init_from,
         "is": {a: brain.is_of(a).tolist() for a in brain.actions},
         "tpm": {k: {"quantisation_error": brain.maps[k].quantisation_error(x),

@@ -1,8 +1,9 @@
 """The MTRNN's training pass: forward over a batch and the gradients of its KL loss by BPTT
 (Arie et al. 2011 Eq 6, 8-10), hand-written on numpy arrays.
 
-`MTRNN.bptt` and `mtrnn.shards.ShardedBPTT` call `run`; `MTRNN.step` is the same network for
-generation and `tests/test_mtrnn.py` checks these gradients against autograd through it.
+The numba backend (`mtrnn.backends.numba_backend`, through `mtrnn.shards.ShardedBPTT`) calls
+`run`; `tests/test_backends.py` checks its gradients against autograd through `MTRNN.step`
+(the torch backend).
 
 The steps are stepped by `mtrnn.kernels` (compiled loops: an epoch is ~140 steps of small
 products and elementwise ops, and from Python each op's call overhead cost more than its
@@ -91,7 +92,7 @@ def net(model) -> Net:
         IS = model.IS.numpy().copy()
         b_c, b_o = model.b_c.numpy(), model.b_o.numpy().copy()
         masks = {n: b.numpy() for n, b in model.weight_masks().items()}
-    k = model._io_ctx()
+    k = io_context(model)
     Wk_cc, Wk_in = kap_c[:, None] * W_cc, kap_c[:, None] * W_in
     c = np.ascontiguousarray
     return Net(k=k, lam_c=lam_c, kap_c=kap_c, lam_o=1 - 1 / model.cfg.tau_io,
@@ -102,6 +103,14 @@ def net(model) -> Net:
                starts=np.array([a for a, _ in model.bounds]),
                ends=np.array([b for _, b in model.bounds]), masks=masks,
                is_idx=model.is_idx, mode_idx=model.mode_idx)
+
+
+def io_context(model) -> int:
+    """k such that exactly the first k context units connect with the IO layer (in either
+    direction), else all of them: the IO matmuls then skip the others' exact-zero terms."""
+    io = model.m_in[:, 0].bool() | model.m_out[0].bool()
+    k = int(io.sum())
+    return k if bool(io[:k].all()) else model.n_ctx
 
 
 @dataclass

@@ -8,6 +8,7 @@ the IS of each learned action and how long its teaching sequences were.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -91,6 +92,15 @@ class Brain:
     def save(self, path, extra_tensors: dict | None = None, extra_meta: dict | None = None):
         save_ckpt(path, {**self.tensors(), **(extra_tensors or {})},
                   {**self.meta(), **(extra_meta or {})})
+
+    @classmethod
+    def from_run(cls, path, expect: MTRNNConfig | None = None) -> Brain:
+        """The trained brain of a run directory (holding checkpoint.json, e.g. outputs/latest)
+        or of a checkpoint path without suffix; see `load` for what is checked."""
+        p = Path(path)
+        if (p / "checkpoint.json").exists():
+            p = p / "checkpoint"
+        return cls.load(p, expect=expect)[0]
 
     @classmethod
     def load(cls, path, expect: MTRNNConfig | None = None) -> tuple[Brain, dict, dict]:

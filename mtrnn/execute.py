@@ -296,9 +296,8 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def _main(a, ap) -> None:
-    from mtrnn.plan_app import load_brain
 
-    brain = load_brain(a.checkpoint)
+    brain = Brain.from_run(a.checkpoint)
     unknown = [x for x in a.actions or [] if x not in brain.actions]
     if unknown:
         ap.error(f"--actions: {', '.join(unknown)} not learned by {a.checkpoint} (learned: "

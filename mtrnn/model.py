@@ -20,9 +20,10 @@ config's `connections` (target <- source); the default is Yamashita & Tani's (20
 <-> slow, with no IO <-> slow and no IO -> IO links. Frozen masks are buffers; weights, biases
 and the IS table are parameters.
 
-Training uses `bptt`: a hand-written backward pass of Eq 8-9 (the KL loss of Eq 6 summed over
-steps and unmasked IO units, `mtrnn.bptt`), which is several times faster than autograd on this
-small, long-unrolled network; `tests/test_mtrnn.py` checks it against autograd.
+`step` is the one written definition of the dynamics. Training and the initial-state
+gradients of planning and recognition run through a backend (`mtrnn.backends`): autograd
+through `step` (torch, any device) or hand-written backward passes of Eq 8-10 (numba, the CPU
+fast path), checked against each other by `tests/test_backends.py`.
 """
 
 from __future__ import annotations
@@ -30,8 +31,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import torch
-
-from mtrnn import bptt as _bptt
 
 GROUPS = ("io", "fast", "slow")
 DEFAULT_CONNECTIONS = (("io", "fast"), ("fast", "io"), ("fast", "fast"), ("fast", "slow"),
@@ -119,6 +118,7 @@ class MTRNN(torch.nn.Module):
         self.register_buffer("m_out", m_out[None, :].expand(N, C).double().contiguous())
         self.register_buffer("m_oo", torch.full((N, N), float(("io", "io") in conn),
                                                 dtype=torch.float64))
+        self.has_oo = ("io", "io") in conn
         self.W_in = mat(C, N)
         self.W_cc = mat(C, C)
         self.W_out = mat(N, C)
@@ -175,9 +175,11 @@ class MTRNN(torch.nn.Module):
         return {"u_c": u_c, "u_o": torch.zeros(B, self.n_io, dtype=u_c.dtype,
                                                device=u_c.device), "mode": mode}
 
-    def step(self, state: dict, x_io: torch.Tensor) -> tuple[dict, torch.Tensor]:
-        """One step from state (u_c(t), u_o(t)) and IO input x(t) -> (state t+1, y_o(t+1))."""
-        W_in, W_cc, W_out, W_oo = self.masked_weights()
+    def step(self, state: dict, x_io: torch.Tensor, weights: tuple | None = None,
+             ) -> tuple[dict, torch.Tensor]:
+        """One step from state (u_c(t), u_o(t)) and IO input x(t) -> (state t+1, y_o(t+1)).
+        `weights`: `masked_weights()`, taken once by a caller that steps many times."""
+        W_in, W_cc, W_out, W_oo = weights or self.masked_weights()
         u_c, u_o = state["u_c"], state["u_o"]
         y_c = torch.sigmoid(u_c)
         a_c = x_io @ W_in.T + y_c @ W_cc.T + self.b_c
@@ -186,7 +188,9 @@ class MTRNN(torch.nn.Module):
         u_c1 = torch.cat([u_c1[:, :self.mode_idx.start],
                           mode_pot.expand(-1, self.cfg.n_mode),
                           u_c1[:, self.mode_idx.stop:]], 1)
-        a_o = y_c @ W_out.T + x_io @ W_oo.T + self.b_o
+        a_o = y_c @ W_out.T + self.b_o
+        if self.has_oo:           # IO -> IO links exist (none in the paper's network)
+            a_o = a_o + x_io @ W_oo.T
         u_o1 = (1 - 1 / self.cfg.tau_io) * u_o + a_o / self.cfg.tau_io
         return {"u_c": u_c1, "u_o": u_o1, "mode": state["mode"]}, self.softmax_groups(u_o1)
 
@@ -195,10 +199,10 @@ class MTRNN(torch.nn.Module):
         """Mental simulation: from IO input x0 (B, N) feed each prediction back as the next
         input. Returns the whole history: y_o (B, steps, N) with y_o[:, 0] = x0, u_c, y_c."""
         state = self.init_state(is_values, mode)
-        x = x0
+        x, w = x0, self.masked_weights()
         ys, ucs = [x0], [state["u_c"]]
         for _ in range(steps - 1):
-            state, x = self.step(state, x)
+            state, x = self.step(state, x, w)
             ys.append(x)
             ucs.append(state["u_c"])
         u_c = torch.stack(ucs, 1)
@@ -208,98 +212,10 @@ class MTRNN(torch.nn.Module):
                   ) -> dict[str, torch.Tensor]:
         """Feed the real codes q (B, T, N); y_o[:, t] predicts q[:, t] (y_o[:, 0] = q[:, 0])."""
         state = self.init_state(is_values, mode)
-        ys, ucs = [q[:, 0]], [state["u_c"]]
+        ys, ucs, w = [q[:, 0]], [state["u_c"]], self.masked_weights()
         for t in range(q.shape[1] - 1):
-            state, y = self.step(state, q[:, t])
+            state, y = self.step(state, q[:, t], w)
             ys.append(y)
             ucs.append(state["u_c"])
         u_c = torch.stack(ucs, 1)
         return {"y_o": torch.stack(ys, 1), "u_c": u_c, "y_c": torch.sigmoid(u_c)}
-
-    # -- training: forward and hand-written backward (Eq 6, 8, 9, 10) --------------------------
-    def bptt(self, q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor,
-             mode: torch.Tensor, open_ratio: float = 1.0,
-             ) -> tuple[float, float, dict[str, torch.Tensor]]:
-        """Forward over q (B, T, N) and gradients of the KL loss (Eq 6) by BPTT (Eq 8-10), by
-        `mtrnn.bptt` (its time steps compiled in `mtrnn.kernels`; `mtrnn.shards.ShardedBPTT`
-        splits a batch over processes).
-
-        The IO input is x(t) = r q(t) + (1 - r) y_o(t) with r = `open_ratio`: 1 is the paper's
-        open loop (teacher forcing); below 1 part of each prediction is fed back, as in closed
-        loop, so the network must carry the action in its context (its IS) rather than read it
-        off the input. mask (B, T, N) is 1 where a step's IO unit has a target (0 for the P
-        group of demonstrator sequences, for step 0 and for padding). Returns (loss per
-        sequence, MSE per unmasked unit and step, grads by parameter name).
-        """
-        return _bptt.combine([_bptt.run(_bptt.net(self), _bptt.data(q, mask, actions, mode),
-                                        open_ratio)])
-
-    def _io_ctx(self) -> int:
-        """k such that exactly the first k context units connect with the IO layer (in either
-        direction), else all of them: the IO matmuls then skip the others' exact-zero terms."""
-        io = self.m_in[:, 0].bool() | self.m_out[0].bool()
-        k = int(io.sum())
-        return k if bool(io[:k].all()) else self.n_ctx
-
-    # -- planning and recognition: gradients of a loss on closed-loop imagery w.r.t. the IS ----
-    @torch.no_grad()
-    def closed_loop_is_grad(self, is_values: torch.Tensor, mode: torch.Tensor, x0: torch.Tensor,
-                            steps: int, loss_fn) -> tuple[torch.Tensor, torch.Tensor, dict]:
-        """Closed-loop imagery from IS rows (B, n_is) and the gradient of a loss on it with
-        respect to those rows only (weights frozen; Arie et al. 2011 Sec 2.2.5, Eq 9-10).
-
-        `loss_fn(y_o)` gets the imagery (T, B, N) and returns (loss (B,), dE/dy_o (T, B, N)).
-        Hand-written like `bptt` (several times faster than autograd here). Returns
-        (loss (B,), dE/dIS (B, n_is), history {"y_o": (B, T, N), "y_c": (B, T, C)})."""
-        dt = x0.dtype
-        B, N, C, T = x0.shape[0], self.n_io, self.n_ctx, steps
-        W_in, W_cc, W_out, W_oo = self.masked_weights()
-        use_oo = bool(self.m_oo.any())
-        lam_c, kap_c = (1 - 1 / self.tau_c).clone(), (1 / self.tau_c).clone()
-        lam_c[self.mode_idx], kap_c[self.mode_idx] = 1.0, 0.0
-        lam_o, kap_o = 1 - 1 / self.cfg.tau_io, 1 / self.cfg.tau_io
-        Wk_cc, Wk_in, bk_c = kap_c[:, None] * W_cc, kap_c[:, None] * W_in, kap_c * self.b_c
-        WkT_cc, WkT_in, WT_out = Wk_cc.T.contiguous(), Wk_in.T.contiguous(), W_out.T.contiguous()
-        u_c = torch.empty(T, B, C, dtype=dt)
-        y_c = torch.empty(T, B, C, dtype=dt)
-        u_o = torch.zeros(T, B, N, dtype=dt)
-        y_o = torch.empty(T, B, N, dtype=dt)
-        u_c[0] = self.initial_potential(is_values.to(dt), mode.to(dt))
-        torch.sigmoid(u_c[0], out=y_c[0])
-        y_o[0] = x0
-        for t in range(T - 1):
-            a = torch.addcmul(bk_c, lam_c, u_c[t]).addmm_(y_c[t], WkT_cc).addmm_(y_o[t], WkT_in)
-            u_c[t + 1] = a
-            torch.sigmoid(a, out=y_c[t + 1])
-            ao = torch.addmm(self.b_o, y_c[t], WT_out)
-            if use_oo:
-                ao.addmm_(y_o[t], W_oo.T)
-            u_o[t + 1] = ao if lam_o == 0 else lam_o * u_o[t] + kap_o * ao
-            y_o[t + 1] = self.softmax_groups(u_o[t + 1])
-        loss, dy_o = loss_fn(y_o)
-        dy = y_c * (1 - y_c)
-        g_c_next = torch.zeros(B, C, dtype=dt)
-        g_o_next = torch.zeros(B, N, dtype=dt)
-        for t in range(T - 1, -1, -1):
-            if t < T - 1:
-                da_o = kap_o * g_o_next
-                g_c = torch.addmm(da_o @ W_out, g_c_next, Wk_cc).mul_(dy[t])
-                g_c.addcmul_(lam_c, g_c_next)
-                g_c[:, self.mode_idx] = 0.0
-            else:
-                g_c = g_c_next
-            if t == 0:
-                break
-            v = dy_o[t].clone()                                   # dE/dy_o(t), then its input use
-            if t < T - 1:
-                v.addmm_(g_c_next, Wk_in)
-                if use_oo:
-                    v.addmm_(da_o, W_oo)
-            yv = y_o[t] * v
-            g_o = yv - y_o[t] * torch.cat(
-                [yv[:, a_:b_].sum(-1, keepdim=True).expand(-1, b_ - a_) for a_, b_ in self.bounds],
-                -1)
-            if lam_o != 0:
-                g_o += lam_o * g_o_next
-            g_c_next, g_o_next = g_c, g_o
-        return loss, g_c[:, self.is_idx], {"y_o": y_o.transpose(0, 1), "y_c": y_c.transpose(0, 1)}

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from mtrnn.backends import backend_problems, device_problems, resolve
 from mtrnn.brain import Brain
 from mtrnn.checkpoint import json_path
 from mtrnn.execute import DECODE, FEEDBACK, LEAD, decode_problems, execute, feedback_problems
@@ -26,6 +27,7 @@ from robots.env import OFFSET_CM, placement_problems
 from robots.goal import GoalConfig, goal_observation, reached
 from runio.atomic import write_json
 from runio.checks import is_int, nonfinite
+from runio.process import flush_denormals
 
 
 @dataclass
@@ -50,19 +52,15 @@ class PlanApp:
     lead: float = LEAD
     decode: str = DECODE
     threads: int = 2   # torch threads, fixed for reproducible searches (as train.py's threads)
-
-
-def load_brain(path: str | Path, expect: MTRNNConfig | None = None) -> Brain:
-    """A run directory (holding checkpoint.*) or a checkpoint path without suffix."""
-    p = Path(path)
-    if (p / "checkpoint.json").exists():
-        p = p / "checkpoint"
-    return Brain.load(p, expect=expect)[0]
+    # where the search's IS gradients run (mtrnn.backends): auto is numba's hand-written
+    # backward on the CPU, torch autograd on any other device
+    backend: str = "auto"
+    device: str = "cpu"
 
 
 def validate(cfg: PlanApp) -> list[str]:
     """Every problem of a planning config that can be seen without the checkpoint (checked
-    before Hydra makes a run directory, `conf_choice.check_overrides`, and by `run`)."""
+    before Hydra makes a run directory, `runio.overrides.check_overrides`, and by `run`)."""
     problems = nonfinite(cfg)
     if problems:
         return problems
@@ -77,6 +75,8 @@ def validate(cfg: PlanApp) -> list[str]:
         problems.append(f"lead must be in [0, 2], got {cfg.lead}")
     if not 1 <= cfg.threads <= 256:
         problems.append(f"threads must be in 1..256, got {cfg.threads}")
+    problems += device_problems("device", cfg.device)
+    problems += backend_problems("backend", cfg.backend, cfg.device)
     js = json_path(cfg.checkpoint)
     if not js.is_file():
         problems.append(f"checkpoint {cfg.checkpoint!r}: no checkpoint there (train one with "
@@ -98,13 +98,14 @@ def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
     t0 = time.perf_counter()
     run_dir = Path(run_dir)
     torch.set_num_threads(cfg.threads)
-    brain = load_brain(cfg.checkpoint, expect=cfg.model)
+    flush_denormals()
+    brain = Brain.from_run(cfg.checkpoint, expect=cfg.model)
     problems = cfg.planner.validate(max(brain.lengths.values()))
     if problems:
         raise ValueError("; ".join(problems))
     obs = goal_observation(cfg.goal)
     goal = goal_of(obs, brain)
-    res = search(brain, goal, cfg.planner)
+    res = search(brain, goal, cfg.planner, backend=cfg.backend, device=cfg.device)
     log(f"goal {cfg.goal.name}: searched {cfg.planner.starts} starts x "
         f"{cfg.planner.iterations} iterations in {res['wall_s']:.1f} s "
         f"(learned actions {brain.actions})")
@@ -133,12 +134,14 @@ def run(cfg: PlanApp, run_dir: Path, log=print) -> dict:
     summary = {"goal": cfg.goal.name, "actions": brain.actions, "plans": plans,
                "reached": bool(plans), "search_wall_s": res["wall_s"],
                "tolerance": cfg.planner.tolerance,
+               "backend": resolve(cfg.backend, cfg.device), "device": cfg.device,
                "start_labels": res["labels"], "start_distance": res["distance"]}
     from torch.utils.tensorboard import SummaryWriter
 
     writer = SummaryWriter(str(run_dir / "tb"))
     if cfg.iis.enabled:
-        iis = search(brain, goal, cfg.planner, start_activations=grid_starts(cfg.iis.n))
+        iis = search(brain, goal, cfg.planner, start_activations=grid_starts(cfg.iis.n),
+                     backend=cfg.backend, device=cfg.device)
         cells = [lab if ok else "-" for lab, ok in zip(iis["labels"], iis["reached"],
                                                         strict=True)]
         share = {lab: cells.count(lab) / len(cells) for lab in sorted(set(cells))}

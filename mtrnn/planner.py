@@ -23,12 +23,14 @@ taught actions that reach `left` comes within 0.0006 of it, the others no closer
 
 from __future__ import annotations
 
+import copy
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 import torch
 
+from mtrnn import backends
 from mtrnn.brain import Brain
 from mtrnn.optimizers import SGD, Adam
 from runio.checks import nonfinite
@@ -108,8 +110,8 @@ def goal_distance(brain: Brain, y_o: torch.Tensor, goal: dict[str, torch.Tensor]
 
 def min_distance_loss(brain: Brain, goal: dict[str, torch.Tensor], weights: dict[str, float],
                       min_step: int, softmin: float = 0.0):
-    """loss_fn for `MTRNN.closed_loop_is_grad`: each imagery's distance at its own step of
-    minimum distance (from `min_step` on), and the gradient that the IS descends: with
+    """loss_fn for a backend's `is_grad` (`mtrnn.backends`): each imagery's distance at its own
+    step of minimum distance (from `min_step` on), and the gradient that the IS descends: with
     `softmin` 0 that of d(t*), nonzero at t* only (the paper); otherwise that of the soft
     minimum L = sum_t w_t d(t), w = softmax(-d / softmin), dL/dd(t) = w_t (1 - (d(t) - L) /
     softmin)."""
@@ -131,7 +133,7 @@ def min_distance_loss(brain: Brain, goal: dict[str, torch.Tensor], weights: dict
             dl = p * (1 - (dd - soft) / softmin)                # dL/dd(t)
         else:                                                   # d(t*) alone
             dl = torch.zeros_like(dd)
-            dl[t_star, torch.arange(B)] = 1.0
+            dl[t_star, torch.arange(B, device=dd.device)] = 1.0
         grad = torch.zeros_like(y_o)
         for k, a, n, ref in refs:
             w = weights.get(k, 0.0)
@@ -176,37 +178,42 @@ def logit(a: np.ndarray) -> np.ndarray:
 
 
 def search(brain: Brain, goal: dict[str, torch.Tensor], cfg: PlannerConfig,
-           start_activations: np.ndarray | None = None) -> dict:
-    """Search IS from many starts at once. Returns per start: initial and final IS (potentials
-    and activations), min distance, step of min distance, label; and the distinct plans."""
+           start_activations: np.ndarray | None = None, backend: str = "auto",
+           device: str = "cpu") -> dict:
+    """Search IS from many starts at once, the imagery's IS gradients by `backend` on `device`
+    (`mtrnn.backends`). Returns per start: initial and final IS (potentials and activations),
+    min distance, step of min distance, label; and the distinct plans."""
     problems = cfg.validate(max(brain.lengths.values()))
     if problems:
         raise ValueError("; ".join(problems))
     t0 = time.perf_counter()
-    model = brain.model
+    run = backends.get(backend, device)
+    model = brain.model if torch.device(device).type == "cpu" else \
+        copy.deepcopy(brain.model).to(device)
     dt = brain.dtype
     if start_activations is None:
         start_activations = random_starts(cfg.starts, cfg.seed, model.cfg.n_is)
-    z = torch.nn.Parameter(torch.tensor(logit(start_activations), dtype=dt))
+    z = torch.nn.Parameter(torch.tensor(logit(start_activations), dtype=dt, device=device))
     B = z.shape[0]
     steps = cfg.steps or max(brain.lengths.values())
-    mode = torch.ones(B, dtype=dt)
-    x0 = brain.x0.to(dt).expand(B, -1)
+    mode = torch.ones(B, dtype=dt, device=device)
+    x0 = brain.x0.to(device, dt).expand(B, -1)
     opt = Adam([z], lr=cfg.lr) if cfg.optim == "adam" else SGD([z], lr=cfg.lr)
     history = []
     for k in range(cfg.iterations):
         temp = cfg.softmin * max(0.0, 1 - k / (0.75 * cfg.iterations))
         loss_fn = min_distance_loss(brain, goal, cfg.weights, cfg.min_step, temp)
-        best, grad, _ = model.closed_loop_is_grad(z.detach(), mode, x0, steps, loss_fn)
+        best, grad, _ = run.is_grad(model, z.detach(), mode, x0, steps, loss_fn)
         z.grad = grad
         opt.step()
         history.append(best.cpu().numpy())
+    z = z.detach().cpu()
     with torch.no_grad():
-        img = brain.imagine(z.detach(), mode=1.0, steps=steps)
+        img = brain.imagine(z, mode=1.0, steps=steps)
         d = goal_distance(brain, torch.as_tensor(img["y_o"], dtype=dt), goal,
                           cfg.weights)[:, cfg.min_step:]
         best, t_star = d.min(1)
-    final = z.detach().cpu().numpy()
+    final = z.numpy()
     dist = best.cpu().numpy()
     if not np.isfinite(dist).all() or not np.isfinite(final).all():
         raise ValueError("the search gave non-finite distances or initial states (lower "

@@ -25,13 +25,12 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from mtrnn import evidence
+from mtrnn import backends, evidence
 from mtrnn.brain import Brain
 from mtrnn.data import make_batch
 from mtrnn.evidence import EvidenceConfig
 from mtrnn.optimizers import Adam
 from mtrnn.planner import logit, random_starts
-from mtrnn.shards import ShardedBPTT
 from robots.demos import Demo
 from runio.cli import Parser, guarded
 
@@ -42,6 +41,7 @@ class RecognizeConfig:
     iterations: int = 40
     lr: float = 0.3
     seed: int = 0
+    backend: str = "auto"     # of the IS gradients (mtrnn.backends; CPU)
 
 
 def recognize(brain: Brain, demos: list[Demo], cfg: EvidenceConfig | None = None) -> dict:
@@ -76,7 +76,7 @@ def infer(brain: Brain, demos: list[Demo], cfg: RecognizeConfig | None = None) -
     mask = batch.mask.to(dt).repeat_interleave(S, 0)
     mode = batch.mode.to(dt).repeat_interleave(S, 0)
     opt = Adam([model.IS], lr=cfg.lr)
-    with ShardedBPTT(model, q, mask, rows, mode, shards=1) as bptt:   # laid out once
+    with backends.get(cfg.backend).training_pass(model, q, mask, rows, mode) as bptt:
         for _ in range(cfg.iterations):
             _, _, grads = bptt(1.0)
             model.IS.grad = grads["IS"] * (n * S)      # bptt averages over the batch
@@ -107,10 +107,9 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def _main(a) -> None:
-    from mtrnn.plan_app import load_brain
     from robots.demos import load_demos
 
-    brain = load_brain(a.checkpoint)
+    brain = Brain.from_run(a.checkpoint)
     demos = load_demos(a.demos, modes=("other",))
     if a.method == "inference":
         demos = [d for d in demos if d.action in brain.actions]

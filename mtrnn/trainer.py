@@ -1,10 +1,11 @@
 """Training: TPMs first (on all teaching data), then the MTRNN by BPTT (Arie et al. 2011 Eq 6-10).
 
-Full-batch: every epoch runs all training sequences through the hand-written BPTT (KL loss of
-Eq 6, gradients of Eq 8-10; `mtrnn.bptt`, split over `loop.shards` processes by
-`mtrnn.shards`) and takes one optimizer step. `optim.name = sgd` is the paper's plain
-gradient descent (Eq 7, 10); the default Adam converges far faster (both, and the clip of the
-gradients' global norm, in `mtrnn.optimizers`). A loss that turns NaN/inf or grows past
+Full-batch: every epoch runs all training sequences through the backend's training pass (KL
+loss of Eq 6, gradients of Eq 8-10; `mtrnn.backends`: numba on the CPU, split over
+`loop.shards` processes, or torch autograd on any device) and takes one optimizer step.
+`optim.name = sgd` is the paper's plain gradient descent (Eq 7, 10); the default Adam
+converges far faster (both, and the clip of the gradients' global norm, in
+`mtrnn.optimizers`). A loss that turns NaN/inf or grows past
 `diverge_factor` x its first value stops training with a clear error instead of writing
 garbage: a checkpoint is written only once the loss of its weights has been computed and found
 finite, so the one on disk after a divergence is the last good one. The loop is deterministic,
@@ -23,6 +24,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from mtrnn import backends
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError
 from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
@@ -30,7 +32,6 @@ from mtrnn.data import MODALITIES, Batch, make_batch
 from mtrnn.layout import action_distances, corner_layout
 from mtrnn.model import MTRNN, MTRNNConfig
 from mtrnn.optimizers import SGD, Adam, clip_grad_norm_
-from mtrnn.shards import ShardedBPTT
 from mtrnn.threads import torch_threads
 from robots.demos import Demo
 from tpm.som import SOM
@@ -164,8 +165,8 @@ def restore_optimizer(opt: Adam | SGD, names: list[str], tensors: dict) -> None:
     every such tensor."""
     problems, states = [], {}
     for name, p in zip(names, _opt_params(opt), strict=True):
-        state = {k.split(".")[-1]: v.clone() for k, v in tensors.items()
-                 if k.startswith(f"optim.{name}.")}
+        state = {k.split(".")[-1]: v.clone() if k.endswith(".step") else v.to(p)
+                 for k, v in tensors.items() if k.startswith(f"optim.{name}.")}
         if not state:
             continue
         if isinstance(opt, Adam) and set(state) != {"step", "exp_avg", "exp_avg_sq"}:
@@ -186,9 +187,22 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
                history: dict | None = None,
                on_log: Callable[[int, dict], None] | None = None,
                on_checkpoint: Callable[[int, Adam | SGD, dict], None] | None = None,
-               ) -> dict:
-    """Run epochs start_epoch .. loop.epochs-1. Returns the history dict (loss, mse per epoch,
-    first epoch at target MSE, wall time)."""
+               backend: str = "auto", device: str = "cpu") -> dict:
+    """Run epochs start_epoch .. loop.epochs-1 with `backend` on `device` (`mtrnn.backends`;
+    the model is moved there for the loop and back to the CPU after it). Returns the history
+    dict (loss, mse per epoch, first epoch at target MSE, wall time)."""
+    model = brain.model
+    run = backends.get(backend, device)
+    model.to(device)
+    try:
+        return _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_log,
+                     on_checkpoint, run)
+    finally:
+        model.to("cpu")
+
+
+def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_log,
+          on_checkpoint, run) -> dict:
     model = brain.model
     named = optim_params(model)
     names = [n for n, _ in named]
@@ -214,7 +228,7 @@ def train_loop(brain: Brain, batch: Batch, optim_cfg: OptimConfig, loop: LoopCon
                 f"epoch {epoch}: loss {loss:.4g} (first {first_loss:.4g}) diverged; lower "
                 f"optim.lr (now {optim_cfg.lr}) or set optim.clip (now {optim_cfg.clip})")
 
-    with ShardedBPTT(model, q, mask, batch.actions, mode, loop.shards) as bptt:
+    with run.training_pass(model, q, mask, batch.actions, mode, loop.shards) as bptt:
         for epoch in bar:
             loss, mse, grads = bptt(loop.open_ratio)
             if first_loss is None:
@@ -262,8 +276,8 @@ def final_mse(brain: Brain, batch: Batch) -> tuple[float, dict[str, float]]:
 
     dt = brain.dtype
     with torch.no_grad():
-        _, mse, _ = brain.model.bptt(batch.q.to(dt), batch.mask.to(dt), batch.actions,
-                                     batch.mode.to(dt))
+        _, mse, _ = backends.loss_and_grads(brain.model, batch.q.to(dt), batch.mask.to(dt),
+                                            batch.actions, batch.mode.to(dt))
         out = brain.model.open_loop(brain.model.IS[batch.actions], batch.mode.to(dt),
                                     batch.q.to(dt))
     return mse, mse_by_modality(out["y_o"].double(), batch, brain.sizes)

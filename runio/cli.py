@@ -17,6 +17,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from runio.process import flush_denormals
+
 ERRORS = (ValueError, OSError, RuntimeError, KeyError, MemoryError)
 #: what Hydra and TensorBoard put into a run folder before any result (besides the .log)
 BOOKKEEPING = (".hydra", "tb")
@@ -57,7 +59,9 @@ def discard_run_dir(run_dir: Path | str) -> None:
 def guarded(prog: str, fn: Callable[[], object], run_dir: Path | str | None = None,
             log_file: Path | str | None = None):
     """Run `fn`; a user-facing error becomes one line and exit 2. A result-less `run_dir` is
-    removed; one with results keeps the error line in its `log_file`, with its time."""
+    removed; one with results keeps the error line in its `log_file`, with its time. The work
+    runs with denormal floats flushed (`runio.process`), as every command of the toolkit."""
+    flush_denormals()
     try:
         return fn()
     except ERRORS as e:

@@ -20,6 +20,7 @@ from joint.scenario import merged
 from mtrnn.checkpoint import json_path
 from runio.atomic import write_json
 from runio.checks import nonfinite
+from runio.process import flush_denormals
 from selector.loop import Bench, LoopConfig
 from selector.task import TaskConfig
 
@@ -81,11 +82,11 @@ def validate(cfg: PartnerApp) -> list[str]:
 
 def load(cfg: PartnerApp):
     """The brain and the selector architecture made for it (errors name what does not fit)."""
-    from mtrnn.plan_app import load_brain
+    from mtrnn.brain import Brain
     from selector.architecture import build
     from selector.intentions import goals, intentions
 
-    brain = load_brain(cfg.checkpoint)
+    brain = Brain.from_run(cfg.checkpoint)
     problems = cfg.task.validate(brain.actions)
     if problems:
         raise ValueError("; ".join(problems))
@@ -119,6 +120,7 @@ def run_app(cfg: PartnerApp, run_dir: Path, log=print) -> dict:
     if problems:
         raise ValueError("; ".join(problems))
     torch.set_num_threads(cfg.threads)
+    flush_denormals()
     brain, arch = load(cfg)
     tl, hist = Bench(cfg.task, brain, arch, cfg.loop).run()
     run_dir = Path(run_dir)

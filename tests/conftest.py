@@ -1,7 +1,8 @@
 import os
-import sys
 from pathlib import Path
 
+from runio.process import flush_denormals
+
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 os.environ.setdefault("MUJOCO_GL", "egl")
+flush_denormals()       # as every command and app run does (runio.process)

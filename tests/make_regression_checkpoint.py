@@ -19,10 +19,9 @@ import sys
 import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+from mtrnn.brain import Brain
 
-from mtrnn.brain import Brain  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 DEST = ROOT / "tests" / "data" / "regression" / "checkpoint"
 IMITATION = ROOT / "tests" / "data" / "imitation" / "checkpoint"

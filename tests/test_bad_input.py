@@ -203,6 +203,14 @@ def test_resume_on_a_checkpoint_without_history_writes_nothing(ckpt, tmp_path):
     (["plan.py", f"checkpoint={REGRESSION}", "planner.steps=-5"], "planner.steps must be >= 0"),
     (["plan.py", f"checkpoint={REGRESSION}", "iis.n=0"], "iis.n must be in 2..51"),
     (["plan.py", "goal=upside_down"], "unknown goal 'upside_down'"),
+    (["train.py", f"data.root={DEMOS}", "backend=jax"],
+     "backend must be one of auto, torch, numba, got 'jax'"),
+    (["train.py", f"data.root={DEMOS}", "device=tpu9"], "device 'tpu9' is not a torch device"),
+    (["train.py", f"data.root={DEMOS}", "backend=torch", "loop.shards=2"],
+     "the torch backend runs it whole (loop.shards=1)"),
+    (["plan.py", f"checkpoint={REGRESSION}", "backend=numba", "device=cuda"],
+     "no CUDA device on this machine" if not __import__("torch").cuda.is_available()
+     else "numba runs on the CPU only"),
     (["joint.py", "scenario.end_s=1e7"], "steps, more than 200000"),
     (["joint.py", "dt_s=1e-9"], "steps, more than 200000"),
 ])

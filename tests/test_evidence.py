@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from mtrnn.brain import Brain
 from mtrnn.evidence import EvidenceConfig, IntentionEvidence, run
-from mtrnn.plan_app import load_brain
 from mtrnn.recognize import recognize
 from robots.demos import load_demos
 
@@ -18,7 +18,7 @@ IMITATED = ROOT / "tests" / "data" / "imitation"    # + RL from the demonstrator
 
 @pytest.fixture(scope="module")
 def brains():
-    return {"first": load_brain(FIRST), "imitated": load_brain(IMITATED)}
+    return {"first": Brain.from_run(FIRST), "imitated": Brain.from_run(IMITATED)}
 
 
 @pytest.fixture(scope="module")

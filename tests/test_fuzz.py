@@ -398,7 +398,7 @@ def test_fuzz_command_line_overrides(app, capsys, tmp_path, monkeypatch):
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 
-    from conf_choice import CONF, check_overrides
+    from runio.overrides import CONF, check_overrides
 
     monkeypatch.chdir(ROOT)
     spec = importlib.util.spec_from_file_location(f"{app}_entry", ROOT / f"{app}.py")

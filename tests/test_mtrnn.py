@@ -1,10 +1,11 @@
-"""MTRNN: the hand-written BPTT equals autograd; structure and masks; training reduces the
-loss; divergence is caught."""
+"""MTRNN: the numba pass in float32 and float64, its lanes and shards; structure and masks;
+training reduces the loss; divergence is caught."""
 
 import numpy as np
 import pytest
 import torch
 
+from mtrnn import backends
 from mtrnn.model import MTRNN, MTRNNConfig
 from mtrnn.trainer import LoopConfig, OptimConfig, TrainingDiverged
 
@@ -25,35 +26,6 @@ def codes(m, B, T, seed=0):
     return torch.cat([x[..., a:b] / x[..., a:b].sum(-1, keepdim=True) for a, b in m.bounds], -1)
 
 
-@pytest.mark.parametrize("extra,tau_io,ratio", [
-    ([], 1.0, 1.0), ([], 1.0, 0.6), ([], 2.0, 0.6),
-    ([["io", "io"], ["io", "slow"], ["slow", "io"]], 2.0, 0.7),
-    ([["io", "io"], ["slow", "io"]], 2.0, 1.0)])
-def test_bptt_matches_autograd(extra, tau_io, ratio):
-    m = small(tau_io=tau_io)
-    m.cfg.connections += extra
-    m = MTRNN(m.cfg, 3).double()
-    B, T = 4, 9
-    q = codes(m, B, T)
-    mask = torch.ones_like(q)
-    mask[:, 0] = 0
-    mask[1, :, :5] = 0        # a demonstrator sequence: no P target
-    mask[2, 6:] = 0           # a shorter, padded sequence
-    actions, mode = torch.tensor([0, 1, 2, 1]), torch.tensor([1.0, -1.0, 1.0, -1.0])
-    loss, _, grads = m.bptt(q, mask, actions, mode, open_ratio=ratio)
-    state, x, ys = m.init_state(m.IS[actions], mode), q[:, 0], [q[:, 0]]
-    for t in range(T - 1):
-        state, y = m.step(state, x)
-        ys.append(y)
-        x = ratio * q[:, t + 1] + (1 - ratio) * y
-    y = torch.stack(ys, 1)
-    ref = (mask * q * (torch.log(q + 1e-12) - torch.log(y + 1e-12))).sum() / B
-    ref.backward()
-    assert loss == pytest.approx(float(ref.detach()), rel=1e-10)
-    for name, g in grads.items():
-        torch.testing.assert_close(g, getattr(m, name).grad, rtol=1e-7, atol=1e-10, msg=name)
-
-
 def test_float32_pass_matches_float64():
     """Training runs in float32, where the compiled loops use their own exp polynomial and
     clipped sigmoid inputs (`mtrnn.kernels`): its loss, MSE and gradients stay those of the
@@ -66,10 +38,10 @@ def test_float32_pass_matches_float64():
     actions, mode = torch.tensor([0, 1, 2, 1]), torch.tensor([1.0, -1.0, 1.0, -1.0])
     with torch.no_grad():
         m.W_cc.mul_(4.0)                 # potentials well past the exp polynomial's small range
-    ref = m.bptt(q, mask, actions, mode, 0.7)
+    ref = backends.loss_and_grads(m, q, mask, actions, mode, 0.7)
     m32 = MTRNN(m.cfg, 3).float()
     m32.load_state_dict({k: v.float() for k, v in m.state_dict().items()})
-    got = m32.bptt(q.float(), mask.float(), actions, mode.float(), 0.7)
+    got = backends.loss_and_grads(m32, q.float(), mask.float(), actions, mode.float(), 0.7)
     assert got[0] == pytest.approx(ref[0], rel=1e-5)
     assert got[1] == pytest.approx(ref[1], rel=1e-4)
     for n, g in ref[2].items():
@@ -120,7 +92,7 @@ def test_shards_add_up_to_the_batch_and_do_not_depend_on_processes():
     mask = torch.ones_like(q)
     mask[:, 0] = 0
     actions, mode = torch.tensor([0, 1, 2, 1, 0]), torch.tensor([1.0, -1.0, 1.0, -1.0, 1.0])
-    whole = m.bptt(q, mask, actions, mode, 0.7)
+    whole = backends.loss_and_grads(m, q, mask, actions, mode, 0.7)
     with ShardedBPTT(m, q, mask, actions, mode, 2, processes=1) as here, \
             ShardedBPTT(m, q, mask, actions, mode, 2, processes=2) as forked:
         for _ in range(2):
@@ -132,7 +104,7 @@ def test_shards_add_up_to_the_batch_and_do_not_depend_on_processes():
     assert a[0] != whole[0]                      # the weights did change
     with ShardedBPTT(m, q, mask, actions, mode, 3, processes=2) as three:
         c = three(0.7)
-    d = m.bptt(q, mask, actions, mode, 0.7)
+    d = backends.loss_and_grads(m, q, mask, actions, mode, 0.7)
     assert c[0] == pytest.approx(d[0], rel=1e-12) and c[1] == pytest.approx(d[1], rel=1e-12)
     for n in d[2]:
         torch.testing.assert_close(c[2][n], d[2][n], rtol=1e-10, atol=1e-12, msg=n)

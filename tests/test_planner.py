@@ -1,48 +1,24 @@
-"""Planning by initial-state search: the hand-written IS gradient, and the search finding the
+"""Planning by initial-state search: the search finding the
 learned ways to a goal with the committed regression model (RK, UK, UL)."""
 
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 
-from mtrnn.model import MTRNN, MTRNNConfig
-from mtrnn.plan_app import load_brain
+from mtrnn.brain import Brain
 from mtrnn.planner import PlannerConfig, goal_of, search
 from robots.goal import GoalConfig, goal_observation
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-@pytest.mark.parametrize("extra,tau_io", [([], 1.0), ([["io", "io"], ["slow", "io"]], 2.0)])
-def test_is_gradient_matches_autograd(extra, tau_io):
-    cfg = MTRNNConfig(io_groups=[5, 3, 4], n_fast=6, n_slow=5, init_scale=0.5, tau_io=tau_io)
-    cfg.connections += extra
-    m = MTRNN(cfg, 2).double()
-    B, T = 3, 8
-    g = torch.Generator().manual_seed(1)
-    x0 = torch.softmax(torch.randn(B, m.n_io, generator=g, dtype=torch.float64), -1)
-    c = torch.randn(T, B, m.n_io, generator=g, dtype=torch.float64)
-    z = torch.randn(B, 2, generator=g, dtype=torch.float64)
-    mode = torch.tensor([1.0, -1.0, 1.0], dtype=torch.float64)
-
-    def loss_fn(y):  # any smooth loss on the imagery
-        return (c * y).sum((0, 2)) ** 2, 2 * (c * y).sum((0, 2))[None, :, None] * c
-
-    loss, grad, _ = m.closed_loop_is_grad(z, mode, x0, T, loss_fn)
-    zz = z.clone().requires_grad_(True)
-    y = m.closed_loop(zz, mode, x0, T)["y_o"].transpose(0, 1)
-    ref = ((c * y).sum((0, 2)) ** 2)
-    ref.sum().backward()
-    torch.testing.assert_close(loss, ref.detach())
-    torch.testing.assert_close(grad, zz.grad, rtol=1e-7, atol=1e-10)
-
-
 @pytest.fixture(scope="module")
 def brain():
-    return load_brain(ROOT / "tests/data/regression")
+    return Brain.from_run(ROOT / "tests/data/regression")
 
 
 @pytest.mark.parametrize("softmin", [0.0, 0.02])
@@ -121,6 +97,17 @@ def test_left_goal_is_reached_by_ul_and_executed(brain, softmin):
     plan = res["plans"][labels.index("UL")]
     ex = execute(brain, torch.tensor(plan["is"]), Hoap3Env(), 0.0, steps=plan["t_star"] + 15)
     assert reached(g, ex.outcome, ex.block), ex.outcome
+
+
+def test_the_search_finds_the_same_plans_on_both_backends(brain):
+    """plan.py's search with the IS gradients of the torch backend (autograd, any device)
+    and of the numba one (hand-written, CPU): the same label and, to float32 precision, the
+    same distance for every start."""
+    goal = goal_of(goal_observation(GoalConfig()), brain)
+    a, b = (search(brain, goal, PlannerConfig(starts=16), backend=k) for k in ("numba", "torch"))
+    assert a["labels"] == b["labels"] and a["reached"] == b["reached"]
+    assert [p["label"] for p in a["plans"]] == [p["label"] for p in b["plans"]]
+    np.testing.assert_allclose(a["distance"], b["distance"], rtol=1e-3, atol=1e-6)
 
 
 @pytest.mark.parametrize("args,needle", [

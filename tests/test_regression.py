@@ -85,15 +85,18 @@ def test_the_novel_action_is_not_regenerated(brain, teaching):
     assert "RL" not in labels
 
 
-def test_training_from_scratch_reaches_the_stated_mse(tmp_path):
-    """300 epochs of the shipped defaults (about 25 s on a 2-core CI machine) already reach the
-    paper's MSE 0.000733 (the shipped run's training MSE first reaches it at epoch 258)."""
-    cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
+@pytest.mark.parametrize("backend", ["numba", "torch"])
+def test_training_from_scratch_reaches_the_stated_mse(tmp_path, backend):
+    """300 epochs of the shipped defaults already reach the paper's MSE 0.000733 (the shipped
+    run's training MSE first reaches it at epoch 200), on either backend (`mtrnn.backends`;
+    about 25 s with numba, 60 s with torch's autograd on a 2-core machine)."""
+    cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")), backend=backend,
                    loop=LoopConfig(epochs=300, checkpoint_every=300),
                    eval=EvalConfig(is_map_n=3, execute=False, recognize=False))
     summary = run(cfg, tmp_path / "run", log=lambda *_: None)
     assert summary["mse"] <= 0.000733
     assert summary["epochs"] == 300
+    assert (summary["backend"], summary["device"]) == (backend, "cpu")
 
 
 @pytest.mark.slow

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from dnf.config import ArchitectureError
-from mtrnn.plan_app import load_brain
+from mtrnn.brain import Brain
 from robots.outcome import tilt_deg
 from selector.architecture import build
 from selector.intentions import goals, intentions
@@ -26,7 +26,7 @@ IMITATED = ROOT / "tests" / "data" / "imitation"
 
 @pytest.fixture(scope="module")
 def brains():
-    return {"first": load_brain(FIRST), "imitated": load_brain(IMITATED)}
+    return {"first": Brain.from_run(FIRST), "imitated": Brain.from_run(IMITATED)}
 
 
 def run(name, brain, **loop):

@@ -9,7 +9,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-CONF = Path(__file__).resolve().parent / "conf"
+CONF = Path(__file__).resolve().parent.parent / "conf"   # the repository's conf/
 #: flags of Hydra's that run jobs (the rest, --cfg, --help, --info, ..., are Hydra's own)
 RUN_FLAGS = ("-m", "--multirun")
 #: jobs of a sweep checked before it starts (each compose takes ~30 ms)
