@@ -5,12 +5,7 @@ defaults:
   - _self_
   - override hydra/job_logging: run_log   # the printed lines also in <run dir>/<name>.log
 
-name: joint
-architecture: conf/dnf/joint_action.yaml
-dt_s: 0.05
-seed: 0
-figures: true
-tensorboard: true
+# Every default (architecture, dt_s, seed, figures, ...) is a field of apps.joint.JointApp.
 
 hydra:
   run:
@@ -19,4 +14,5 @@ hydra:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${name}_multirun
     subdir: ${scenario.name}
   job:
+    name: joint      # the run log's name, <run dir>/joint.log (apps.cli runs every command)
     chdir: false

@@ -5,7 +5,7 @@ defaults:
   - _self_
   - override hydra/job_logging: run_log   # the printed lines also in <run dir>/<name>.log
 
-name: partner
+# Every default is a field of apps.partner.PartnerApp.
 
 hydra:
   run:
@@ -14,4 +14,5 @@ hydra:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}_${name}
     subdir: ${task.name}
   job:
+    name: partner      # the run log's name, <run dir>/partner.log (apps.cli runs every command)
     chdir: false

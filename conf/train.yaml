@@ -9,17 +9,8 @@ defaults:
   - experiment: null
   - override hydra/job_logging: run_log   # the printed lines also in <run dir>/<name>.log
 
-name: train
-seed: 0
-threads: 2     # torch threads and the BPTT pass's lanes, fixed: the float sums and so the model depend on it
-resume: false
-
-loop:
-  epochs: 1500
-  open_ratio: 0.7
-  target_mse: 0.000733
-  shards: 1     # the batch split over processes (mtrnn.shards): the model depends on it, not on the cores
-
+# Every default (seed, threads, backend, device, loop.*, eval.*, ...) is a field of
+# apps.train.TrainApp, the schema: this file holds only the choices of the config groups.
 hydra:
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${name}
@@ -27,4 +18,5 @@ hydra:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}_${name}
     subdir: ${hydra.job.num}
   job:
+    name: train      # the run log's name, <run dir>/train.log (apps.cli runs every command)
     chdir: false

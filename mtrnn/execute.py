@@ -24,29 +24,15 @@ from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
 from runio.cli import Parser, between, count, finite, guarded, nonnegative, shares
 from tpm.som import SOM
 
-#: Servo-lag lead of the arm target (`execute`). Measured: 25/45 and 24/45 successes over two
-#: noise seeds, against 21 and 18 at 0 (old world, Eq 2); with `DECODE` and `FEEDBACK`, over
-#: the eight models of `FEEDBACK`'s sweep: 0.3 174, 168, RL 26; 0.5 174, 168, 30; 0.7 173,
-#: 171, 25.
+#: Servo-lag lead of the arm target (`execute`); measured: docs/results.md, *Acting defaults*.
 LEAD = 0.5
 #: Share of the real sensors' codes (P, Vd, Vv) in the input while acting, the rest the
-#: network's own prediction. Measured on the four models of model seeds 0-3 (successes of 45,
-#: trained actions), with Eq 2's decode: (0.5, 0.5, 0.5) 34 / 35 / 30 / 37, (0.3, 0.2, 0.2)
-#: 42 / 35 / 36 / 38, (0.5, 0.2, 0.2) 41 / 38 / 35 / 36, (0, 0, 0) (imagery played on the arms)
-#: 40 / 36 / 38 / 39, (0.5, 0.8, 0.8) 29 / 27 / 23 / 33: real vision shortens R's carry. With
-#: the inverse decode (`DECODE`), first models / the same after imitation (RK, UK, UL) / the
-#: imitated RL of 15: (0.3, 0.2, 0.2) 45 / 42 / 40 / 43, 45 / 39 / 45 / 44, 3 / 10 / 7 / 7;
-#: (0.3, 0.5, 0.2) 45 / 43 / 42 / 44, 44 / 39 / 43 / 42, 2 / 15 / 5 / 8; (0.3, 0.4, 0.2) 172,
-#: 172 and 26 in all; (0.3, 0.7, 0.2) 170, 167, 26; (0.3, 1, 0.2) 162, 156, 23. The real neck
-#: angles tell where the block is (the neck tracks it), and most misses left are at the untaught
-#: -1 cm, where the hands aim as if the block were at 0 and push it left before they close.
+#: network's own prediction; measured: docs/results.md, *Acting defaults*.
 FEEDBACK = (0.3, 0.5, 0.2)
 #: How the predicted P code becomes a posture: "inverse", the posture whose own Eq-1 code best
-#: explains the prediction (`tpm.som.SOM.invert`), or "mean", the paper's Eq 2. Eq 2's weighted
-#: mean lies inside the map's reference vectors and pulls the farthest reaches inward (through the
-#: map alone the taught R at -2 cm carries 1.8 cm instead of 2.2): measured on the four models of
-#: model seeds 0-3 (successes of 45, trained actions), "mean" 42 / 35 / 36 / 38, "inverse"
-#: 45 / 42 / 40 / 43.
+#: explains the prediction (`tpm.som.SOM.invert`), or "mean", the paper's Eq 2, whose weighted
+#: mean lies inside the map's reference vectors and pulls the farthest reaches inward;
+#: measured: docs/results.md, *Acting defaults*.
 DECODE = "inverse"
 DECODES = ("inverse", "mean")
 #: Sensor and actuator noise (std of the scaled readings and targets) of the executed trials.

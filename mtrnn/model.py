@@ -155,8 +155,9 @@ class MTRNN(torch.nn.Module):
         """u_c(0) for a batch: IS rows (B, n_is), mode (B,) +1 self / -1 demonstrator."""
         B = is_values.shape[0]
         u = torch.zeros(B, self.n_ctx, dtype=is_values.dtype, device=is_values.device)
-        u = u.index_put((torch.arange(B)[:, None], torch.arange(self.n_ctx)[self.is_idx][None]),
-                        is_values) if self.cfg.n_is else u
+        rows = torch.arange(B, device=u.device)[:, None]
+        cols = torch.arange(self.n_ctx, device=u.device)[self.is_idx][None]
+        u = u.index_put((rows, cols), is_values) if self.cfg.n_is else u
         u[:, self.mode_idx] = (mode.to(u)[:, None] * self.cfg.mode_potential)
         return u
 

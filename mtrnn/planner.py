@@ -32,10 +32,9 @@ import torch
 
 from mtrnn import backends
 from mtrnn.brain import Brain
+from mtrnn.data import MODALITIES
 from mtrnn.optimizers import SGD, Adam
 from runio.checks import nonfinite
-
-MODALITIES = ("P", "Vd", "Vv")
 
 
 @dataclass

@@ -61,7 +61,7 @@ def report(outputs: Path) -> str:
     rows.append(("MSE, first training", PAPER["mse1"], mse(first)))
     rows.append(("MSE, second training (RL added)", PAPER["mse2"], mse(second)))
     rows.append(("regeneration, trained actions", PAPER["regen"],
-                 "no run" if first is None else _exec(first, ("RK", "UK", "UL"))))
+                 "no run" if first is None else _exec(first, tuple(first["actions"]))))
     rows.append(("imitation, RL executed", PAPER["imit"],
                  "no run" if second is None else _exec(second, ("RL",))))
     if second is not None and "recognition" in second:

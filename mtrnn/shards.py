@@ -8,10 +8,8 @@ on any machine for a given `shards`. The workers share a parameter buffer and a 
 with this process (shared memory) and are told to go by a pipe; each epoch costs two copies of
 the ~185k parameters. The same split is what training over several machines would do.
 
-Measured on the 2-core VM: 2 shards on two processes took 0.85-1.2x the time of one shard in
-one process with the numpy loops and 1.4-1.5x with the compiled ones (its two vCPUs slow each
-other down, and one process already runs the weight-gradient products on both); the split is
-for machines with free cores.
+On the 2-core VM two shards were slower than one (docs/results.md, *Threads and shards*): the
+split is for machines with free cores.
 """
 
 from __future__ import annotations
@@ -27,9 +25,9 @@ from mtrnn.threads import cores
 
 
 class ShardedBPTT:
-    """`model.bptt` over (q, mask, actions, mode) split into `shards` row shards (see module
-    docstring). Call it with an open_ratio once per epoch; use it as a context manager (or call
-    `close`) so its worker processes end."""
+    """The numba training pass over (q, mask, actions, mode) split into `shards` row shards
+    (see the module docstring). Call it with an open_ratio once per epoch; use it as a context
+    manager (or call `close`) so its worker processes end."""
 
     def __init__(self, model, q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor,
                  mode: torch.Tensor, shards: int = 2, processes: int | None = None):
@@ -66,7 +64,7 @@ class ShardedBPTT:
 
     # -- in this process ---------------------------------------------------------------------
     def __call__(self, open_ratio: float) -> tuple[float, float, dict[str, torch.Tensor]]:
-        """One epoch: (loss per sequence, MSE, gradients by parameter name), as `MTRNN.bptt`."""
+        """One epoch: (loss per sequence, MSE, gradients by parameter name)."""
         if self.workers:
             with torch.no_grad():
                 torch.cat([p.reshape(-1) for p in self.model.parameters()], out=self.params)

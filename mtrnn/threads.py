@@ -3,14 +3,10 @@ lanes that step a batch's rows in parallel (`mtrnn.bptt.run`).
 
 torch's OpenMP threads (libgomp) spin ~8 ms after each parallel op before they sleep, on the
 core a second lane needs, so `train.py` (and `bench/bench_mtrnn.py`) set `GOMP_SPINCOUNT=3000`
-(~0.2 ms) before torch loads, unless the environment sets it. Measured on the 2-core VM
-(training epochs, ms, best of 2 x 120, two runs each; and an autograd epoch, many small
-parallel ops back to back): libgomp's default 25.5-27.9 and 206-239 ms; 3000 17.3-18.0 and
-221-224; `OMP_WAIT_POLICY=PASSIVE` 17.7-18.4 but 295-457. Small-op torch code can lose by
-it: `plan.py goal=left` took 37-41 s with 3000 against 28-34 s with the default in the same
-hour, so `plan.py` and `joint.py` keep the default. The optimizer step and `bptt.net`'s
-elementwise ops run on one torch thread (`torch_threads`; the same numbers), so nothing wakes
-the other thread just before the lanes.
+(~0.2 ms) before torch loads, unless the environment sets it; small-op torch code loses by it,
+so the other commands keep the default (measured: docs/results.md, *Threads and shards*). The
+optimizer step and `bptt.net`'s elementwise ops run on one torch thread (`torch_threads`; the
+same numbers), so nothing wakes the other thread just before the lanes.
 """
 
 from __future__ import annotations

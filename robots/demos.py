@@ -31,14 +31,13 @@ from pathlib import Path
 
 import numpy as np
 
-from robots.env import OFFSET_CM, VIEW_DEG
+from robots.env import MODES, OFFSET_CM, VIEW_DEG
 from robots.model import CLASS_VALUES
 from robots.outcome import ACTIONS
 from runio.atomic import new_folder, recover_folder, replace_folder
 from runio.checks import is_int, is_real, show
 
 SCHEMA_VERSION = 1
-MODES = ("self", "other")
 LABELS = ("H", "R", "U", "K", "L")
 MAX_STEPS = 200
 #: name -> trailing shape (None: taken from the index's `nq`)

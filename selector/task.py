@@ -1,6 +1,6 @@
 """A joint task at the bench (conf/task/*.yaml): what the demonstrator does, the task and the
 shared goal, and what the architecture's logic says must happen (`expect`, asserted by the
-tests and checked by `python -m selector.report`).
+tests and checked by `python -m apps.partner_report`).
 
 Tasks: `imitate` (enact the intention the partner showed, once it is the robot's turn),
 `complete` (enact the intention that reaches the shared goal among those sharing the partner's

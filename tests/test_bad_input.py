@@ -182,7 +182,7 @@ def test_plan_on_nan_weights_exits_2_and_leaves_no_run_folder(ckpt, tmp_path):
 
 
 def test_resume_on_a_checkpoint_without_history_writes_nothing(ckpt, tmp_path):
-    from mtrnn.app import DataConfig, TrainApp, run
+    from apps.train import DataConfig, TrainApp, run
 
     before = tree(ckpt)
     cfg = TrainApp(resume=True, resume_dir=str(ckpt), data=DataConfig(root=str(DEMOS)))

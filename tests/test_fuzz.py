@@ -320,7 +320,7 @@ def test_fuzz_dnf_architecture(tmp_path):
 
 
 def test_fuzz_scenario_yaml(tmp_path):
-    from joint.app import JointApp, validate
+    from apps.joint import JointApp, validate
     from joint.scenario import load_scenario
 
     src = ROOT / "conf" / "scenario" / "exp2_2.yaml"

@@ -12,7 +12,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 #: each package may import only the packages of lower layers (docs/design.md's file map)
-LAYERS = {"runio": 0, "tpm": 0, "robots": 1, "dnf": 1, "mtrnn": 2, "joint": 2, "selector": 3}
+LAYERS = {"runio": 0, "tpm": 0, "robots": 1, "dnf": 1, "mtrnn": 2, "joint": 2, "selector": 3,
+          "apps": 4}
 
 
 def graph() -> dict[str, set[str]]:
@@ -65,7 +66,7 @@ PROBE = ("import torch; t = torch.get_num_threads(); "
          "print(float(x[0]) > 0, torch.get_num_threads() == t)")
 
 
-@pytest.mark.parametrize("pkg", [*LAYERS, "mtrnn.backends", "selector.app", "mtrnn.app"])
+@pytest.mark.parametrize("pkg", [*LAYERS, "mtrnn.backends", "apps.partner", "apps.train"])
 def test_each_package_imports_alone_and_changes_no_process_setting(pkg):
     r = subprocess.run([sys.executable, "-c", PROBE, pkg], capture_output=True, text=True,
                        cwd=ROOT, timeout=120)

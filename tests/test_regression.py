@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mtrnn.app import DataConfig, EvalConfig, TrainApp, run
+from apps.train import DataConfig, EvalConfig, TrainApp, run
 from mtrnn.brain import Brain
 from mtrnn.trainer import LoopConfig
 from robots.demos import load_demos

@@ -203,7 +203,7 @@ def test_a_new_recording_folder_has_the_usual_permissions(tmp_path):
 def test_divergence_keeps_the_last_good_checkpoint_and_latest(tmp_path):
     from dataclasses import replace
 
-    from mtrnn.app import DataConfig, EvalConfig, TrainApp, run
+    from apps.train import DataConfig, EvalConfig, TrainApp, run
     from mtrnn.trainer import LoopConfig, OptimConfig, TrainingDiverged
 
     outputs = tmp_path / "outputs"

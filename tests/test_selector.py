@@ -61,7 +61,7 @@ def test_dnf_and_joint_import_neither_mtrnn_nor_robots():
     for pkg in ("dnf", "joint"):
         assert not imports_of(pkg) & {"mtrnn", "robots", "selector"}, pkg
     assert {"mtrnn", "dnf", "robots"} <= imports_of("selector")
-    code = ("import sys, dnf.architecture, dnf.config, dnf.figures, joint.app, joint.scenario;"
+    code = ("import sys, dnf.architecture, dnf.config, dnf.figures, apps.joint, joint.scenario;"
             "print(sorted({m.split('.')[0] for m in sys.modules} & {'mtrnn', 'robots'}))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
                        timeout=120)
@@ -220,7 +220,7 @@ def test_completion_and_imitation_reach_their_outcome_over_offsets_and_noise(bra
     outcome in >= 90 % of the runs, but for the imitated RL, whose own execution carries the
     block too short at +1 and +2 cm now and then (13/15 here; the same runs fail in
     `python -m mtrnn.execute` on this model): there the fields still chose RL every time."""
-    from selector.report import sweep
+    from apps.partner_report import sweep
 
     rows, _ = sweep(brains)
     share = {r["task"]: r["ok"] / r["runs"] for r in rows}

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import torch
 
-from mtrnn.app import DataConfig, EvalConfig, TrainApp, run
+from apps.train import DataConfig, EvalConfig, TrainApp, run
 from mtrnn.brain import Brain
 from mtrnn.checkpoint import CheckpointError
 from mtrnn.model import MTRNNConfig

@@ -1,4 +1,3 @@
-# The paper's training set: RK, UK, UL by the robot and by the demonstrator (RL is held out).
-root: data/demos
-actions: [RK, UK, UL]
-modes: [self, other]
+# The paper's training set: RK, UK, UL by the robot and by the demonstrator (RL is held out);
+# the defaults of apps.train.DataConfig.
+{}

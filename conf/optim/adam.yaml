@@ -1,4 +1,2 @@
+# Adam (the default; mtrnn.trainer.OptimConfig holds its lr, clip, is_lr_scale).
 name: adam
-lr: 0.003
-clip: 10.0
-is_lr_scale: 1.0

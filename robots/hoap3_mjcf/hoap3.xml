@@ -1,11 +1,11 @@
 <!--
   Fujitsu HOAP-3, seated upper body, as used by Arie et al. (2011) Sec 3.1.
 
-  Numbers (DESIGN.md Sec 3, from the HOAP-3 manual as quoted in public HOAP-3 URDFs):
+  Numbers (README.md beside this file; from the HOAP-3 manual as quoted in public HOAP-3 URDFs):
   x forward, y left, z up, origin at the chest joint. Shoulders at (-0.035, +-0.111, 0.125);
   upper arm 0.111 m; elbow to hand end 0.171 m; neck pan axis at (-0.035, 0, 0.125), tilt axis
   0.103 m above it and 0.015 m forward; camera 0.06 m in front of the tilt axis. Its fovy is
-  60 deg, not DESIGN's ~45: the block stands only ~0.11 m from the camera (the arms reach no
+  60 deg, not the design's ~45: the block stands only ~0.11 m from the camera (the arms reach no
   further) and 60 deg keeps the hands around it in view.
   Masses (kg): chest 3.26; arm links 0.210, 0.234, 0.1965, 0.216; head 0.071 + 0.412.
   Inertias are those of the solid primitive each link is drawn as (cylinder/box formulas).

@@ -4,7 +4,7 @@
   demonstrator across the bench with a green glove.
 
   Block: 4 (x) x 6 (y) x 8 (z) cm, 0.1 kg, friction 0.6, condim 4, standing 0.15 m in front of
-  the chest (DESIGN says ~0.19 m; 0.15 m keeps the knock-over after a right move inside the
+  the chest (the design said ~0.19 m; 0.15 m keeps the knock-over after a right move inside the
   0.26 m reach of the left hand). Pushed above 6 cm / (2 * 0.6) = 5 cm it tips, below it slides.
 
   Demonstrator: a fixed torso and one arm (ball shoulder, hinge elbow) whose hand is pulled by a

@@ -1,11 +1,11 @@
 """Every bench task (conf/task/*.yaml) against the architecture's logic, and the success of the
 robot's enacted intentions over offsets and noise.
 
-    python -m selector.report                          # the tasks on outputs/latest (+ the
-                                                       # first model it was continued from)
-    python -m selector.report --checkpoint tests/data/imitation --first tests/data/regression
-    python -m selector.report --sweep                  # also offsets -2..+2 cm x noise seeds 0-2
-    python -m selector.report --models outputs/seeds   # one table per model pair in there
+    python -m apps.partner_report                 # the tasks on outputs/latest (+ the first
+                                                  # model it was continued from)
+    python -m apps.partner_report --checkpoint tests/data/imitation --first tests/data/regression
+    python -m apps.partner_report --sweep         # also offsets -2..+2 cm x noise seeds 0-2
+    python -m apps.partner_report --models outputs/seeds   # one table per model pair there
 
 A task about an unlearned action (`unlearned:`) runs on the first model, every other on the
 model after imitation. Exit status 0 when every task follows the logic (and, with --sweep, every
@@ -20,8 +20,8 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from apps.partner import PartnerApp, load, summarise
 from runio.cli import Parser, guarded
-from selector.app import PartnerApp, load, summarise
 from selector.loop import Bench, LoopConfig
 from selector.task import load_task
 
@@ -172,7 +172,7 @@ def report(checkpoint: str, first: str | None, do_sweep: bool) -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = Parser(prog="python -m selector.report", description=__doc__.splitlines()[0])
+    ap = Parser(prog="python -m apps.partner_report", description=__doc__.splitlines()[0])
     ap.add_argument("--checkpoint", default="outputs/latest",
                     help="the model after imitation (default outputs/latest)")
     ap.add_argument("--first", default=None,

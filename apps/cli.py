@@ -1,0 +1,77 @@
+"""The toolkit's commands. `python train.py` (and plan.py, joint.py, partner.py in the
+repository root) and the console scripts `hoap3-train`, `hoap3-plan`, `hoap3-joint`,
+`hoap3-partner` (pyproject.toml) all run `main(name)`: the command line is checked first, one
+line and exit 2 for a misspelt key, a bad value or an unknown group option, before Hydra makes
+a run folder (`runio.overrides`); then Hydra composes `conf/<name>.yaml` with the app's
+dataclass schema and the app's `run` goes in `runio.cli.guarded` (a user-facing error is one
+line, exit 2, and an empty run folder is removed). The configs are the repository's `conf/`,
+so the console scripts are for a checkout installed with `pip install -e .`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+import os
+import sys
+from pathlib import Path
+
+CONF = Path(__file__).resolve().parent.parent / "conf"
+#: command -> (app module, schema class, run function, config groups whose options are checked,
+#: whether run takes the outputs folder that `outputs/latest` lives in)
+COMMANDS = {
+    "train": ("apps.train", "TrainApp", "run", (), True),
+    "plan": ("apps.plan", "PlanApp", "run", ("goal",), False),
+    "joint": ("apps.joint", "JointApp", "run_app", ("scenario",), False),
+    "partner": ("apps.partner", "PartnerApp", "run_app", ("task",), False),
+}
+
+
+def main(name: str) -> None:
+    if name == "train":
+        # Before torch loads: its idle OpenMP thread would spin ~8 ms after each parallel op
+        # on the core the training pass's second lane needs; a short spin instead. The other
+        # commands' small ops are faster with the default (mtrnn/threads.py).
+        os.environ.setdefault("GOMP_SPINCOUNT", "3000")
+    import hydra
+    from hydra.core.config_store import ConfigStore
+    from hydra.core.hydra_config import HydraConfig
+    from omegaconf import OmegaConf
+
+    from runio.cli import guarded
+    from runio.overrides import check_overrides
+
+    module, schema, run_name, groups, takes_outputs = COMMANDS[name]
+    app_module = importlib.import_module(module)
+    ConfigStore.instance().store(name=f"{name}_schema", node=getattr(app_module, schema))
+    prog = Path(sys.argv[0]).name or f"{name}.py"
+    check_overrides(sys.argv[1:], name, prog, groups=groups, validate=app_module.validate)
+    run = getattr(app_module, run_name)
+
+    @hydra.main(version_base=None, config_path=str(CONF), config_name=name)
+    def task(cfg) -> None:
+        app = OmegaConf.to_object(cfg)
+        hc = HydraConfig.get()
+        run_dir = Path(hc.runtime.output_dir)
+        kw = {"outputs": Path(hydra.utils.get_original_cwd()) / "outputs"} if takes_outputs \
+            else {}
+        guarded(prog, lambda: run(app, run_dir, log=logging.getLogger("run").info, **kw),
+                run_dir, run_dir / f"{hc.job.name}.log")
+
+    task()
+
+
+def train() -> None:
+    main("train")
+
+
+def plan() -> None:
+    main("plan")
+
+
+def joint() -> None:
+    main("joint")
+
+
+def partner() -> None:
+    main("partner")
