@@ -279,7 +279,7 @@ def test_nan_weights_never_reach_a_plan(ckpt):
     ("mtrnn.recognize", ["--checkpoint", "/nonexistent"], "no checkpoint there"),
     ("mtrnn.recognize", ["--checkpoint", str(REGRESSION), "--demos", "/nonexistent"],
      "index.json: missing"),
-    ("mtrnn.report", ["--outputs", "/nonexistent"], "no such folder"),
+    ("apps.report", ["--outputs", "/nonexistent"], "no such folder"),
     ("joint.report", ["--pictures", "/nonexistent"], "no such folder"),
     ("robots.record", ["--out", str(ROOT / "README.md")], "exists and is not a folder"),
     ("robots.pictures", ["--demos", "/nonexistent"], "no such folder"),

@@ -1,6 +1,6 @@
 """The paper's numbers beside ours (Arie et al. 2011 Sec 3.2), from the runs' summary.json files.
 
-    python -m mtrnn.report [--outputs outputs]
+    python -m apps.report [--outputs outputs]
 
 Takes the newest run of each kind under outputs/: `*_train` (first training, RK UK UL),
 `*_imitate_rl` (RL added from the demonstrator only) and `*_plan_left` (planning for `left`).
@@ -86,7 +86,7 @@ def report(outputs: Path) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    ap = Parser(prog="python -m mtrnn.report")
+    ap = Parser(prog="python -m apps.report")
     ap.add_argument("--outputs", type=existing_dir, default="outputs")
     a = ap.parse_args(argv)
     print(guarded(ap.prog, lambda: report(a.outputs)))
