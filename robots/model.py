@@ -8,6 +8,7 @@ elbow, then the left arm) and Vd the 2 neck joints (pan, tilt).
 from __future__ import annotations
 
 import hashlib
+import re
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -43,10 +44,11 @@ GEOM_CLASSES = {
 
 
 def mjcf_sha256() -> str:
-    """Hash of the two MJCF files, recorded with the demonstrations they were made with."""
+    """Hash of the two MJCF files without their comments, recorded with the demonstrations
+    they were made with (a changed comment changes no number of the model)."""
     h = hashlib.sha256()
     for name in ("hoap3.xml", "scene.xml"):
-        h.update((MJCF_DIR / name).read_bytes())
+        h.update(re.sub(rb"<!--.*?-->", b"", (MJCF_DIR / name).read_bytes(), flags=re.S))
     return h.hexdigest()
 
 

@@ -393,17 +393,19 @@ def test_fuzz_command_line_overrides(app, capsys, tmp_path, monkeypatch):
     """Each config key of train.py / plan.py / joint.py set to a wrong type, NaN or out of
     range on the command line: refused before Hydra starts (exit 2, one line naming the key),
     or accepted if the value is valid."""
-    import importlib.util
+    import importlib
 
     from hydra import compose, initialize_config_dir
+    from hydra.core.config_store import ConfigStore
     from omegaconf import OmegaConf
 
+    from apps.cli import COMMANDS
     from runio.overrides import CONF, check_overrides
 
     monkeypatch.chdir(ROOT)
-    spec = importlib.util.spec_from_file_location(f"{app}_entry", ROOT / f"{app}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)                  # registers the schema
+    module_name, schema = COMMANDS[app][:2]          # as the command registers its schema
+    module = importlib.import_module(module_name)
+    ConfigStore.instance().store(name=f"{app}_schema", node=getattr(module, schema))
     validate = module.validate
     with initialize_config_dir(config_dir=str(CONF), version_base=None):
         cfg = OmegaConf.to_container(compose(app))
