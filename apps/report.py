@@ -1,6 +1,7 @@
 """The paper's numbers beside ours (Arie et al. 2011 Sec 3.2), from the runs' summary.json files.
 
     python -m apps.report [--outputs outputs]
+    python -m apps.report multirun/<date>/<time>_<name>   # a sweep: a row per run
 
 Takes the newest run of each kind under outputs/: `*_train` (first training, RK UK UL),
 `*_imitate_rl` (RL added from the demonstrator only) and `*_plan_left` (planning for `left`).
@@ -88,7 +89,14 @@ def report(outputs: Path) -> str:
 def main(argv: list[str] | None = None) -> None:
     ap = Parser(prog="python -m apps.report")
     ap.add_argument("--outputs", type=existing_dir, default="outputs")
+    ap.add_argument("sweep", nargs="?", type=existing_dir, default=None,
+                    help="a sweep folder (python train.py -m ...): one row per run")
     a = ap.parse_args(argv)
+    if a.sweep is not None:
+        from apps.sweep_report import report as sweep_report
+
+        print(guarded(ap.prog, lambda: sweep_report(a.sweep)))
+        return
     print(guarded(ap.prog, lambda: report(a.outputs)))
 
 

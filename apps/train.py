@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from apps.pipeline import PipelineConfig, continue_pipeline
 from mtrnn.backends import backend_problems, device_problems, resolve
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError, json_path
@@ -96,6 +97,8 @@ class TrainApp:
     optim: OptimConfig = field(default_factory=OptimConfig)
     loop: LoopConfig = field(default_factory=LoopConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
+    # then imitate and plan in the same job (apps.pipeline; experiment=pipeline)
+    pipeline: PipelineConfig = field(default_factory=PipelineConfig)
 
 
 def validate(cfg: TrainApp) -> list[str]:
@@ -171,6 +174,15 @@ def validate(cfg: TrainApp) -> list[str]:
             problems.append(f"{key} {src!r}: no checkpoint there")
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
+    if cfg.pipeline.enabled:
+        problems += cfg.pipeline.validate()
+        if cfg.resume:
+            problems.append("pipeline.enabled and resume exclude each other (resume the stage's "
+                            "own run instead)")
+        bad = [a for a in cfg.pipeline.imitate if a not in ACTIONS]
+        if bad:
+            problems.append(f"pipeline.imitate has unknown actions {bad}; known: "
+                            f"{', '.join(ACTIONS)}")
     problems += device_problems("device", cfg.device)
     problems += backend_problems("backend", cfg.backend, cfg.device)
     if cfg.loop.shards > 1 and resolve(cfg.backend, cfg.device) != "numba" \
@@ -284,6 +296,8 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
                        {"hparam/mse": mse, "hparam/is_map_x": summary["is_map"]["share"]["X"]},
                        run_name=".")
     writer.close()
+    if cfg.pipeline.enabled:
+        summary["pipeline"] = continue_pipeline(cfg, run_dir, summary, run, log)
     write_json(run_dir / "summary.json", summary)
     if outputs is not None:
         point_latest(outputs, run_dir)

@@ -73,7 +73,14 @@ def check_overrides(argv: list[str], config_name: str, prog: str,
     overrides = [a for a in argv if not a.startswith("-")
                  and not a.lstrip("+~").startswith(("hydra.", "hydra/"))]
     todo = jobs(overrides, bool(flags), prog)
+    # Hydra's own groups (hydra/launcher=..., hydra/sweeper=...): an unknown option is one line
+    own = [a for a in argv if a.lstrip("+~").startswith("hydra/")]
     with initialize_config_dir(config_dir=str(CONF), version_base=None):
+        if own:
+            try:
+                compose(config_name, overrides=own, return_hydra_config=True)
+            except Exception as e:  # an unknown option, or a plugin that is not installed
+                _fail(prog, _config_error(e))
         for job in todo[:MAX_CHECKED]:
             where = f"job [{' '.join(job)}]: " if len(todo) > 1 else ""
             try:

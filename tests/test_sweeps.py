@@ -1,0 +1,92 @@
+"""Sweeps: a parallel sweep with Hydra's joblib launcher runs every job to a complete
+summary.json, a config typo under -m stops before any job, the pipeline job writes every
+headline figure into one summary.json, and the sweep report makes one table and one picture
+from a sweep, finished or not, naming the jobs that failed and why."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from apps.pipeline import PipelineConfig
+from apps.train import DataConfig, EvalConfig, LoopConfig, TrainApp, run
+
+ROOT = Path(__file__).resolve().parent.parent
+DEMOS = ROOT / "data" / "demos"
+TINY = ["loop.epochs=20", "eval.execute=false", "eval.recognize=false", "eval.is_map_n=3",
+        f"data.root={DEMOS}"]
+
+
+def command(args, cwd, timeout=600):
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=timeout)
+
+
+@pytest.mark.parametrize("launcher", ["joblib", "local"])
+def test_a_parallel_sweep_runs_every_job_and_is_reported(tmp_path, launcher):
+    pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
+    sweep = tmp_path / "sweep"
+    r = command([str(ROOT / "train.py"), "-m", "model.seed=0,1", f"hydra/launcher={launcher}",
+                 "threads=1", *TINY, f"hydra.sweep.dir={sweep}"], tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]
+    for job in ("0", "1"):
+        s = json.loads((sweep / job / "summary.json").read_text())
+        assert s["epochs"] == 20 and s["mse"] > 0 and s["backend"] == "numba"
+        assert (sweep / job / "checkpoint.json").is_file()
+    seeds = [(sweep / j / ".hydra" / "overrides.yaml").read_text() for j in "01"]
+    assert "model.seed=0" in seeds[0] and "model.seed=1" in seeds[1]
+    # a failed job and one still running beside the finished ones
+    for job, log in (("2", "2026-12-16 10:00:00,000 error: optim.lr went wrong\n"), ("3", "")):
+        (sweep / job / ".hydra").mkdir(parents=True)
+        (sweep / job / ".hydra" / "overrides.yaml").write_text(f"- model.seed={job}\n")
+        (sweep / job / "train.log").write_text(log)
+    r = command(["-m", "apps.report", str(sweep)], tmp_path)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[0].split()[:2] == ["run", "mse"]
+    assert [ln.split()[0] for ln in lines[1:6]] == ["0", "1", "mean", "min", "max"]
+    assert "model.seed=0" in lines[1] and "model.seed=1" in lines[2]
+    assert "not finished: 2 model.seed=2: optim.lr went wrong" in r.stdout
+    assert "not finished: 3 model.seed=3: no summary.json yet" in r.stdout
+    assert (sweep / "report.png").stat().st_size > 10_000
+    assert sorted(p.name for p in (sweep / "tb_report").iterdir()) == ["0", "1"]
+
+
+@pytest.mark.parametrize("typo,needle", [
+    (["hydra/launcher=joblib", "lopp.epochs=3"], "Key 'lopp' not in 'TrainApp'"),
+    (["hydra/launcher=lokal"], "Could not find 'hydra/launcher/lokal'"),
+    (["hydra/launcher=joblib", "experiment=pipeline", "pipeline.goal=nowhere"],
+     "pipeline.goal: unknown goal 'nowhere'"),
+])
+def test_a_config_typo_under_a_parallel_sweep_is_one_line_before_any_job(tmp_path, typo,
+                                                                         needle):
+    pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
+    r = command([str(ROOT / "train.py"), "-m", "model.seed=0,1", *typo, f"data.root={DEMOS}",
+                 "hydra.sweep.dir=sweep"], tmp_path, timeout=120)
+    assert r.returncode == 2
+    assert len(r.stderr.strip().splitlines()) == 1 and needle in r.stderr, r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_the_pipeline_job_writes_every_headline_figure_into_one_summary(tmp_path):
+    """experiment=pipeline's stages on a small budget (the figures are not the point here):
+    train, imitate RL, plan for left, and one summary.json with the headline figures."""
+    cfg = TrainApp(data=DataConfig(root=str(DEMOS)), loop=LoopConfig(epochs=200),
+                   eval=EvalConfig(is_map_n=5, trials=1, offsets=[0.0]),
+                   pipeline=PipelineConfig(enabled=True, imitate_epochs=50))
+    s = run(cfg, tmp_path / "job", log=lambda *_: None)
+    on_disk = json.loads((tmp_path / "job" / "summary.json").read_text())
+    assert on_disk["pipeline"]["headline"] == pytest.approx(s["pipeline"]["headline"])
+    h = s["pipeline"]["headline"]
+    for k in ("mse", "mse_imitated", "executed_RK", "executed_UK", "executed_UL",
+              "executed_trained", "imitated_RL", "plans_found", "plans_reached", "iis_reached",
+              "recognition_first", "recognition_imitated", "is_map_x", "train_wall_s",
+              "imitate_wall_s", "plan_wall_s"):
+        assert k in h, k
+    assert set(s["pipeline"]["stages"]) == {"train", "imitate", "plan"}
+    imitated = json.loads((tmp_path / "job" / "imitated" / "summary.json").read_text())
+    assert imitated["actions"] == ["RK", "UK", "UL", "RL"] and imitated["epochs"] == 50
+    assert (tmp_path / "job" / "plan" / "summary.json").is_file()
