@@ -55,10 +55,29 @@ def main(name: str) -> None:
         run_dir = Path(hc.runtime.output_dir)
         kw = {"outputs": Path(hydra.utils.get_original_cwd()) / "outputs"} if takes_outputs \
             else {}
-        guarded(prog, lambda: run(app, run_dir, log=logging.getLogger("run").info, **kw),
-                run_dir, run_dir / f"{hc.job.name}.log")
+        summary = guarded(prog, lambda: run(app, run_dir, log=logging.getLogger("run").info,
+                                            **kw), run_dir, run_dir / f"{hc.job.name}.log")
+        if getattr(app, "objective", ""):       # what a sweeper such as Optuna optimises
+            return guarded(prog, lambda: objective(summary, app.objective))
+        return None
 
     task()
+
+
+def objective(summary: dict, path: str) -> float:
+    """The figure at dotted `path` of a run's summary, as a float (one clear error otherwise)."""
+    v = summary
+    for i, k in enumerate(path.split(".")):
+        if not isinstance(v, dict) or k not in v:
+            known = ", ".join(sorted(k2 for k2, x in v.items() if isinstance(x, int | float | dict)
+                                     and not isinstance(x, bool))) if isinstance(v, dict) else ""
+            where = ".".join(path.split(".")[:i]) or "summary.json"
+            raise ValueError(f"objective {path!r}: {where} has no {k!r}"
+                             + (f" (it has {known})" if known else ""))
+        v = v[k]
+    if isinstance(v, bool) or not isinstance(v, int | float):
+        raise ValueError(f"objective {path!r} is not a number in summary.json (got {v!r})")
+    return float(v)
 
 
 def train() -> None:

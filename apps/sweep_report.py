@@ -125,6 +125,8 @@ def picture(done: list[dict], path: Path) -> None:
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.2 * rows), squeeze=False)
     varied = _varied(done)
     labels = [" ".join(varied(r)) or r["job"] for r in done]
+    if max(map(len, labels)) > 24:           # e.g. an Optuna trial's drawn floats: job numbers
+        labels = [r["job"] for r in done]
     for ax, k in zip(axes.flat, keys, strict=False):
         xs = [i for i, r in enumerate(done) if k in r["figures"]]
         ys = [done[i]["figures"][k] for i in xs]
@@ -153,7 +155,7 @@ def hparams(done: list[dict], folder: Path) -> None:
 
 
 def report(root: Path) -> str:
-    """The table (and report.png, tb_report/ in `root`)."""
+    """The table (and report.png, tb_report/ and, for an Optuna study, study.png in `root`)."""
     root = Path(root)
     if not jobs(root):
         raise ValueError(f"{root}: not a sweep folder (no job folders with .hydra/overrides.yaml;"
@@ -162,4 +164,64 @@ def report(root: Path) -> str:
     if done:
         picture(done, root / "report.png")
         hparams(done, root / "tb_report")
-    return table(done, other)
+        study_picture(root, done)
+    return table(done, other) + best_trial(root)
+
+
+def study_picture(root: Path, done: list[dict]) -> None:
+    """An Optuna study's trials as `study.png`: the first two searched parameters, each trial
+    coloured by its objective (the jobs' `objective` figure), the best one ringed."""
+    import yaml
+
+    path = root / "optimization_results.yaml"
+    if not path.is_file():
+        return
+    from apps.cli import objective
+
+    best = yaml.safe_load(path.read_text()).get("best_params", {})
+    keys = list(best)[:2]
+    pts = []
+    for r in done:
+        ov = dict(o.split("=", 1) for o in r["overrides"] if "=" in o)
+        try:
+            cfg = yaml.safe_load((root / r["job"] / ".hydra" / "config.yaml").read_text())
+            summary = json.loads((root / r["job"] / "summary.json").read_text())
+            pts.append([float(ov[k]) for k in keys] + [objective(summary, cfg["objective"])])
+        except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError):
+            continue
+    if len(keys) != 2 or not pts:
+        return
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    sc = ax.scatter([p[0] for p in pts], [p[1] for p in pts], c=[p[2] for p in pts],
+                    cmap="viridis_r", s=40)
+    ax.scatter([best[keys[0]]], [best[keys[1]]], s=160, facecolors="none", edgecolors="red")
+    ax.set_xlabel(keys[0])
+    ax.set_ylabel(keys[1])
+    if "lr" in keys[0]:
+        ax.set_xscale("log")
+    fig.colorbar(sc, label=cfg.get("objective", "objective"))
+    ax.set_title(f"{len(pts)} trials; best ringed")
+    fig.tight_layout()
+    fig.savefig(root / "study.png", dpi=110)
+    plt.close(fig)
+
+
+def best_trial(root: Path) -> str:
+    """The best trial of an Optuna sweep (its optimization_results.yaml), if there is one."""
+    import yaml
+
+    path = root / "optimization_results.yaml"
+    if not path.is_file():
+        return ""
+    try:
+        res = yaml.safe_load(path.read_text())
+        params = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                           for k, v in res["best_params"].items())
+        return f"\nbest trial ({res.get('name', 'sweeper')}): {params}: {res['best_value']:.6g}"
+    except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError) as e:
+        return f"\n{path}: unreadable ({type(e).__name__})"

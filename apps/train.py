@@ -99,6 +99,9 @@ class TrainApp:
     eval: EvalConfig = field(default_factory=EvalConfig)
     # then imitate and plan in the same job (apps.pipeline; experiment=pipeline)
     pipeline: PipelineConfig = field(default_factory=PipelineConfig)
+    # a figure of summary.json the command returns to Hydra's sweeper (hydra/sweeper=optuna,
+    # experiment=tune), a dotted path such as mse or pipeline.headline.imitated_RL; "": none
+    objective: str = ""
 
 
 def validate(cfg: TrainApp) -> list[str]:

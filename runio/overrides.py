@@ -34,7 +34,10 @@ def check_choice(argv: list[str], group: str, prog: str) -> None:
 def _config_error(e: BaseException) -> str:
     from runio.checks import omegaconf_message
 
-    return omegaconf_message(e)
+    msg = omegaconf_message(e)
+    if "Could not find 'hydra/launcher/" in msg or "Could not find 'hydra/sweeper/" in msg:
+        msg += " (the sweep launchers and sweepers are extras: pip install -e '.[sweep]')"
+    return msg
 
 
 def jobs(overrides: list[str], multirun: bool, prog: str) -> list[list[str]]:

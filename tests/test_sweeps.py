@@ -90,3 +90,31 @@ def test_the_pipeline_job_writes_every_headline_figure_into_one_summary(tmp_path
     imitated = json.loads((tmp_path / "job" / "imitated" / "summary.json").read_text())
     assert imitated["actions"] == ["RK", "UK", "UL", "RL"] and imitated["epochs"] == 50
     assert (tmp_path / "job" / "plan" / "summary.json").is_file()
+
+
+def test_an_optuna_search_returns_the_objective_and_reports_its_best_trial(tmp_path):
+    pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
+    sweep = tmp_path / "tune"
+    r = command([str(ROOT / "train.py"), "-m", "experiment=tune", "hydra.sweeper.n_trials=3",
+                 "loop.epochs=10", f"data.root={DEMOS}", f"hydra.sweep.dir={sweep}"], tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]
+    import yaml
+    best = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
+    mses = [json.loads((sweep / j / "summary.json").read_text())["mse"] for j in "012"]
+    assert best["best_value"] == pytest.approx(min(mses))          # the returned objective
+    assert set(best["best_params"]) == {"optim.lr", "loop.open_ratio"}
+    out = command(["-m", "apps.report", str(sweep)], tmp_path).stdout
+    assert "best trial (optuna): optim.lr=" in out and len(out.splitlines()) >= 7
+    assert (sweep / "study.png").stat().st_size > 5_000
+
+
+def test_an_unknown_objective_is_one_clear_error():
+    from apps.cli import objective
+
+    s = {"mse": 0.1, "pipeline": {"headline": {"imitated_RL": 0.9}}, "actions": ["RK"]}
+    assert objective(s, "pipeline.headline.imitated_RL") == 0.9
+    with pytest.raises(ValueError, match=r"objective 'msee': summary.json has no 'msee' "
+                                         r"\(it has mse, pipeline\)"):
+        objective(s, "msee")
+    with pytest.raises(ValueError, match="is not a number"):
+        objective(s, "actions")
