@@ -27,9 +27,13 @@ class PipelineConfig:
     goal: str = "left"          # conf/goal/<goal>.yaml; empty: no planning stage
 
     def validate(self) -> list[str]:
+        from robots.outcome import ACTIONS
         from selector.intentions import GOALS
 
         p = []
+        bad = [a for a in self.imitate if a not in ACTIONS]
+        if bad:
+            p.append(f"pipeline.imitate has unknown actions {bad}; known: {', '.join(ACTIONS)}")
         if self.imitate_epochs < 1:
             p.append(f"pipeline.imitate_epochs must be >= 1, got {self.imitate_epochs}")
         if not 0 < self.imitate_lr <= 10:

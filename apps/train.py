@@ -177,15 +177,10 @@ def validate(cfg: TrainApp) -> list[str]:
             problems.append(f"{key} {src!r}: no checkpoint there")
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
-    if cfg.pipeline.enabled:
-        problems += cfg.pipeline.validate()
-        if cfg.resume:
-            problems.append("pipeline.enabled and resume exclude each other (resume the stage's "
-                            "own run instead)")
-        bad = [a for a in cfg.pipeline.imitate if a not in ACTIONS]
-        if bad:
-            problems.append(f"pipeline.imitate has unknown actions {bad}; known: "
-                            f"{', '.join(ACTIONS)}")
+    problems += cfg.pipeline.validate()
+    if cfg.pipeline.enabled and cfg.resume:
+        problems.append("pipeline.enabled and resume exclude each other (resume the stage's "
+                        "own run instead)")
     problems += device_problems("device", cfg.device)
     problems += backend_problems("backend", cfg.backend, cfg.device)
     if cfg.loop.shards > 1 and resolve(cfg.backend, cfg.device) != "numba" \
