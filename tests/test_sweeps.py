@@ -118,3 +118,22 @@ def test_an_unknown_objective_is_one_clear_error():
         objective(s, "msee")
     with pytest.raises(ValueError, match="is not a number"):
         objective(s, "actions")
+
+
+def test_the_slurm_launcher_config_composes_with_the_apps_config():
+    """No SLURM cluster here: the launcher's config (conf/hydra/launcher/slurm.yaml) composes
+    over submitit's and names its launcher; the jobs' config is the same as without it."""
+    pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
+    from hydra import compose, initialize_config_dir
+    from hydra.core.config_store import ConfigStore
+
+    from runio.overrides import CONF
+
+    ConfigStore.instance().store(name="train_schema", node=TrainApp)
+    with initialize_config_dir(config_dir=str(CONF), version_base=None):
+        cfg = compose("train", overrides=["hydra/launcher=slurm"], return_hydra_config=True)
+        plain = compose("train")
+    launcher = cfg.hydra.launcher
+    assert launcher._target_.endswith("submitit_launcher.SlurmLauncher")
+    assert (launcher.cpus_per_task, launcher.mem_gb, launcher.timeout_min) == (2, 4, 60)
+    assert {k: v for k, v in cfg.items() if k != "hydra"} == dict(plain)
