@@ -70,7 +70,7 @@ def collect(root: Path) -> tuple[list[dict], list[dict]]:
             other.append({"job": job.name, "overrides": ov,
                           "reason": f"summary.json unreadable ({type(e).__name__}: {e})"})
             continue
-        done.append({"job": job.name, "overrides": ov, "figures": figs})
+        done.append({"job": job.name, "overrides": ov, "figures": figs, "summary": summary})
     return done, other
 
 
@@ -185,8 +185,7 @@ def study_picture(root: Path, done: list[dict]) -> None:
         ov = dict(o.split("=", 1) for o in r["overrides"] if "=" in o)
         try:
             cfg = yaml.safe_load((root / r["job"] / ".hydra" / "config.yaml").read_text())
-            summary = json.loads((root / r["job"] / "summary.json").read_text())
-            pts.append([float(ov[k]) for k in keys] + [objective(summary, cfg["objective"])])
+            pts.append([float(ov[k]) for k in keys] + [objective(r["summary"], cfg["objective"])])
         except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError):
             continue
     if len(keys) != 2 or not pts:

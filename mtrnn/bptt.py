@@ -81,7 +81,7 @@ def net(model) -> Net:
     """`Net` for `model` (an `mtrnn.model.MTRNN`), shared by every shard of an epoch. Its
     torch ops (elementwise) run on one thread: the same numbers, and torch's other thread
     stays asleep for the lanes that follow (`mtrnn.threads`)."""
-    has_oo = bool(model.m_oo.any())
+    has_oo = model.has_oo
     with torch.no_grad(), torch_threads(1):
         W_in, W_cc, W_out = ((getattr(model, n) * m).numpy()
                              for n, m in model.weight_masks().items() if n != "W_oo")

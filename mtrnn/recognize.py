@@ -26,6 +26,7 @@ import numpy as np
 import torch
 
 from mtrnn import backends, evidence
+from mtrnn.backends.torch_backend import kl_loss
 from mtrnn.brain import Brain
 from mtrnn.data import make_batch
 from mtrnn.evidence import EvidenceConfig
@@ -83,7 +84,7 @@ def infer(brain: Brain, demos: list[Demo], cfg: RecognizeConfig | None = None) -
             opt.step()
     with torch.no_grad():
         y = model.open_loop(model.IS, mode, q)["y_o"]
-        kl = (mask * q * (torch.log(q + 1e-12) - torch.log(y + 1e-12))).sum((1, 2))
+        kl = kl_loss(q, mask, y, dims=(1, 2))      # step 0 is the given input: no term
     kl = kl.reshape(n, S)
     best = kl.argmin(1)
     is_rows = model.IS.detach().reshape(n, S, -1)[torch.arange(n), best]

@@ -35,7 +35,7 @@ def is_grad(model, is_values: torch.Tensor, mode: torch.Tensor, x0: torch.Tensor
     dt = x0.dtype
     B, N, C, T = x0.shape[0], model.n_io, model.n_ctx, steps
     W_in, W_cc, W_out, W_oo = model.masked_weights()
-    use_oo = bool(model.m_oo.any())
+    use_oo = model.has_oo
     lam_c, kap_c = (1 - 1 / model.tau_c).clone(), (1 / model.tau_c).clone()
     lam_c[model.mode_idx], kap_c[model.mode_idx] = 1.0, 0.0
     lam_o, kap_o = 1 - 1 / model.cfg.tau_io, 1 / model.cfg.tau_io

@@ -28,10 +28,13 @@ def rollout(model, q: torch.Tensor, actions: torch.Tensor, mode: torch.Tensor,
     return torch.stack(ys, 1)
 
 
-def kl_loss(q: torch.Tensor, mask: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
-    """Eq 6 summed over every sequence, step t >= 1 and unmasked IO unit."""
+def kl_loss(q: torch.Tensor, mask: torch.Tensor, y: torch.Tensor,
+            dims: tuple[int, ...] | None = None) -> torch.Tensor:
+    """Eq 6 summed over steps t >= 1 and unmasked IO units, and over every sequence (or only
+    over `dims` of the (B, T, N) arrays, e.g. (1, 2) for one sum per sequence)."""
     q, mask, y = q[:, 1:], mask[:, 1:], y[:, 1:]
-    return (mask * q * (torch.log(q + EPS) - torch.log(y + EPS))).sum()
+    kl = mask * q * (torch.log(q + EPS) - torch.log(y + EPS))
+    return kl.sum() if dims is None else kl.sum(dims)
 
 
 class TrainingPass:
