@@ -13,7 +13,9 @@ from __future__ import annotations
 import importlib
 import logging
 import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 CONF = Path(__file__).resolve().parent.parent / "conf"
@@ -47,6 +49,7 @@ def main(name: str) -> None:
     prog = Path(sys.argv[0]).name or f"{name}.py"
     check_overrides(sys.argv[1:], name, prog, groups=groups, validate=app_module.validate)
     run = getattr(app_module, run_name)
+    scratch = _scratch_run_dir() if name == "train" else None
 
     @hydra.main(version_base=None, config_path=str(CONF), config_name=name)
     def task(cfg) -> None:
@@ -61,7 +64,22 @@ def main(name: str) -> None:
             return guarded(prog, lambda: objective(summary, app.objective))
         return None
 
-    task()
+    try:
+        task()
+    finally:
+        if scratch:
+            shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _scratch_run_dir() -> str | None:
+    """For a torchrun rank other than 0 (`mtrnn.distributed`: rank 0 alone writes), Hydra's
+    run folder and its .hydra/ go to a temporary folder removed at the end, so the ranks do
+    not make one run folder each."""
+    if os.environ.get("RANK", "0") == "0" or "WORLD_SIZE" not in os.environ:
+        return None
+    scratch = tempfile.mkdtemp(prefix=f"hoap3-train-rank{os.environ['RANK']}-")
+    sys.argv += [f"hydra.run.dir={scratch}", "hydra.output_subdir=null"]
+    return scratch
 
 
 def objective(summary: dict, path: str) -> float:

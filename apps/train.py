@@ -15,6 +15,7 @@ import numpy as np
 import torch
 
 from apps.pipeline import PipelineConfig, continue_pipeline
+from mtrnn import distributed
 from mtrnn.backends import backend_problems, device_problems, resolve
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError, json_path
@@ -182,11 +183,27 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append("pipeline.enabled and resume exclude each other (resume the stage's "
                         "own run instead)")
     problems += device_problems("device", cfg.device)
+    problems += distributed_problems(cfg)
     problems += backend_problems("backend", cfg.backend, cfg.device)
     if cfg.loop.shards > 1 and resolve(cfg.backend, cfg.device) != "numba" \
             and not backend_problems("backend", cfg.backend, cfg.device):
         problems.append(f"loop.shards {cfg.loop.shards} splits the batch over processes of the "
                         "numba backend; the torch backend runs it whole (loop.shards=1)")
+    return problems
+
+
+def distributed_problems(cfg: TrainApp) -> list[str]:
+    """What keeps `loop.distributed` (or its absence) from fitting how the process started."""
+    ranks = distributed.launched()
+    if not cfg.loop.distributed:
+        if ranks is not None and ranks.world > 1:
+            return [f"started as one of {ranks.world} processes (torchrun) but loop.distributed "
+                    "is false: each would train alone (add loop.distributed=true)"]
+        return []
+    problems = distributed.env_problems()
+    if cfg.pipeline.enabled:
+        problems.append("loop.distributed and pipeline.enabled exclude each other (run the "
+                        "pipeline's stages one by one)")
     return problems
 
 
@@ -206,6 +223,10 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
     if problems:
         raise ValueError("; ".join(problems))
     run_dir = Path(run_dir)
+    ranks, device = distributed.init(cfg.device) if cfg.loop.distributed else (None, cfg.device)
+    writes = ranks is None or ranks.writes
+    if not writes:
+        log = _quiet
     torch.set_num_threads(cfg.threads)
     flush_denormals()
     torch.manual_seed(cfg.seed)
@@ -226,7 +247,8 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         run_dir = src.resolve()
         ckpt = run_dir / "checkpoint"
         batch = make_batch(demos, brain.maps, brain.actions)  # codes from the saved maps
-        log = _also_into(run_dir / "train.log", log)
+        if writes:
+            log = _also_into(run_dir / "train.log", log)
         log(f"resuming {run_dir} at epoch {resume_meta['epoch'] + 1}")
     elif cfg.init_from:
         src = Path(cfg.init_from)
@@ -242,9 +264,13 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         brain, batch = build(demos, cfg.tpm, cfg.model, dtype)
         log(f"TPMs trained in {time.perf_counter() - t_tpm:.1f} s; {len(demos)} sequences, "
             f"actions {brain.actions}")
+    if ranks is not None:
+        distributed.broadcast_([*brain.model.parameters(), batch.q, batch.mask])
+        log(f"data-parallel over {ranks.world} ranks: {len(distributed.rows(len(demos), ranks))}"
+            f" of {len(demos)} sequences on rank 0")
     from torch.utils.tensorboard import SummaryWriter
 
-    writer = SummaryWriter(str(run_dir / "tb"))
+    writer = SummaryWriter(str(run_dir / "tb")) if writes else None
 
     def on_log(epoch, d):
         writer.add_scalar("train/loss", d["loss"], epoch)
@@ -265,12 +291,19 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         history = resume_meta["history"]
     try:
         history = train_loop(brain, batch, cfg.optim, cfg.loop, start, opt_t, history,
-                             on_log, on_checkpoint, cfg.backend, cfg.device)
+                             on_log if writes else None, on_checkpoint if writes else None,
+                             cfg.backend, device)
     except TrainingDiverged as e:
-        writer.close()
+        if writer:
+            writer.close()
         kept = (f"the last good checkpoint, epoch {saved['epoch']}, is kept in {ckpt}"
                 if saved["epoch"] is not None else "no checkpoint was written")
         raise TrainingDiverged(f"{e}; {kept}") from None
+    finally:
+        if ranks is not None:
+            distributed.close()
+    if not writes:          # rank 0 evaluates and writes
+        return {"rank": ranks.rank, "epochs": len(history["loss"]), "loss": history["loss"][-1]}
     mse, by_mod = final_mse(brain, batch)
     log(f"trained {len(history['loss'])} epochs in {history['wall_s']:.1f} s "
         f"({resolve(cfg.backend, cfg.device)} backend on {cfg.device}): MSE {mse:.6f} "
@@ -282,6 +315,8 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         "target_mse": cfg.loop.target_mse, "actions": brain.actions,
         "backend": resolve(cfg.backend, cfg.device), "device": cfg.device, "dtype": cfg.dtype,
         "init_from": init_from,
+        "distributed": {"ranks": ranks.world, "backend": "nccl" if "cuda" in device else "gloo"}
+        if ranks else None,
         "is": {a: brain.is_of(a).tolist() for a in brain.actions},
         "tpm": {k: {"quantisation_error": brain.maps[k].quantisation_error(x),
                     "topographic_error": brain.maps[k].topographic_error(x)}
@@ -333,6 +368,10 @@ def resume_problems(meta: dict, cfg: TrainApp, brain: Brain, demos) -> list[str]
     if other:
         p.append(f"the sequences hold actions {other} it has not learned ({brain.actions})")
     return p
+
+
+def _quiet(msg: str) -> None:
+    """The log of a rank other than 0: rank 0 says it all."""
 
 
 def _also_into(path: Path, log):

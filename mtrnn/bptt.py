@@ -23,6 +23,7 @@ import numpy as np
 import torch
 
 from mtrnn import kernels
+from mtrnn.backends.sums import Result
 from mtrnn.threads import blas_one_thread, in_lanes, torch_threads
 
 EPS = 1e-12
@@ -140,17 +141,6 @@ def data(q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor, mode: torch
                 mode=mode.detach().numpy().astype(qT.dtype))
 
 
-@dataclass
-class Result:
-    """Sums over the rows of a batch (so shards add up): KL loss (Eq 6), squared error and the
-    gradients of the loss by parameter name."""
-    kl: float
-    sq_err: float
-    n_targets: float
-    rows: int
-    grads: dict[str, np.ndarray]
-
-
 def run(w: Net, d: Data, open_ratio: float, lanes: int | None = None) -> Result:
     """Forward over the batch and the gradients of the KL loss (see the module docstring);
     the rows' time steps are stepped in `lanes` threads at once (default: torch's thread
@@ -220,19 +210,3 @@ def _grads(w: Net, d: Data, x, y_c, y_k, g_c, g_o) -> dict[str, np.ndarray]:
         "b_o": b_o,
         "IS": g_is,
     }
-
-
-def combine(results: list[Result]) -> tuple[float, float, dict[str, torch.Tensor]]:
-    """Shards' sums, added in the given order -> (loss per sequence, MSE per unmasked unit and
-    step, gradients of the loss per sequence by parameter name)."""
-    B = sum(r.rows for r in results)
-    kl = sum(r.kl for r in results)
-    n = max(sum(r.n_targets for r in results), 1.0)
-    mse = sum(r.sq_err for r in results) / n
-    grads = {}
-    for name in results[0].grads:
-        g = results[0].grads[name]
-        for r in results[1:]:
-            g = g + r.grads[name]
-        grads[name] = torch.from_numpy(g / B)
-    return kl / B, mse, grads

@@ -1,5 +1,5 @@
 """Data-parallel BPTT: a batch's rows split into fixed shards, each run by `mtrnn.bptt.run`, and
-the shards' sums added in shard order (`mtrnn.bptt.combine`).
+the shards' sums added in shard order (`mtrnn.backends.sums`).
 
 The split, not the machine, sets the float sums: the shards run in forked worker processes
 where there are cores for them and one after another in this process where there are not
@@ -21,6 +21,7 @@ import numpy as np
 import torch
 
 from mtrnn import bptt
+from mtrnn.backends.sums import Result, normalise, total
 from mtrnn.threads import cores
 
 
@@ -65,6 +66,10 @@ class ShardedBPTT:
     # -- in this process ---------------------------------------------------------------------
     def __call__(self, open_ratio: float) -> tuple[float, float, dict[str, torch.Tensor]]:
         """One epoch: (loss per sequence, MSE, gradients by parameter name)."""
+        return normalise(self.sums(open_ratio))
+
+    def sums(self, open_ratio: float) -> Result:
+        """One epoch's sums over the rows (what `mtrnn.distributed` adds across ranks)."""
         if self.workers:
             with torch.no_grad():
                 torch.cat([p.reshape(-1) for p in self.model.parameters()], out=self.params)
@@ -79,19 +84,19 @@ class ShardedBPTT:
         for j in range(len(self.rows)):
             if j not in results:
                 results[j] = self._unpack(j)
-        return bptt.combine([results[j] for j in range(len(self.rows))])
+        return total([results[j] for j in range(len(self.rows))])
 
-    def _run(self, w: bptt.Net, j: int, open_ratio: float) -> bptt.Result:
+    def _run(self, w: bptt.Net, j: int, open_ratio: float) -> Result:
         return bptt.run(w, self.data[j], open_ratio)
 
-    def _unpack(self, j: int) -> bptt.Result:
+    def _unpack(self, j: int) -> Result:
         row = self.out[j].numpy()
         kl, sq, n, rows = row[:4]
         grads, s = {}, 4
         for name, shape, size in zip(self.names, self.shapes, self.sizes, strict=True):
             grads[name] = row[s:s + size].reshape(tuple(shape)).astype(self.data[j].q.dtype)
             s += size
-        return bptt.Result(kl=float(kl), sq_err=float(sq), n_targets=float(n), rows=int(rows),
+        return Result(kl=float(kl), sq_err=float(sq), n_targets=float(n), rows=int(rows),
                            grads=grads)
 
     def close(self) -> None:

@@ -2,7 +2,8 @@
 
 Full-batch: every epoch runs all training sequences through the backend's training pass (KL
 loss of Eq 6, gradients of Eq 8-10; `mtrnn.backends`: numba on the CPU, split over
-`loop.shards` processes, or torch autograd on any device) and takes one optimizer step.
+`loop.shards` processes, or torch autograd on any device) and takes one optimizer step; with
+`loop.distributed` the sequences are split over torchrun's ranks (`mtrnn.distributed`).
 `optim.name = sgd` is the paper's plain gradient descent (Eq 7, 10); the default Adam
 converges far faster (both, and the clip of the gradients' global norm, in
 `mtrnn.optimizers`). A loss that turns NaN/inf or grows past
@@ -24,7 +25,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from mtrnn import backends
+from mtrnn import backends, distributed
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError
 from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
@@ -61,6 +62,9 @@ class LoopConfig:
     # cores: the float sums, and so the model, depend on it and not on the machine. 1: on the
     # 2-core VM two shards were slower (bench/bench_mtrnn.py)
     shards: int = 1
+    # data-parallel over the processes torchrun starts (mtrnn.distributed): each rank trains
+    # on its share of the sequences and the gradients are all-reduced; rank 0 alone writes
+    distributed: bool = False
 
 
 class TrainingDiverged(RuntimeError):
@@ -228,7 +232,13 @@ def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_l
                 f"epoch {epoch}: loss {loss:.4g} (first {first_loss:.4g}) diverged; lower "
                 f"optim.lr (now {optim_cfg.lr}) or set optim.clip (now {optim_cfg.clip})")
 
-    with run.training_pass(model, q, mask, batch.actions, mode, loop.shards) as bptt:
+    if loop.distributed:
+        mine = distributed.rows(q.shape[0], distributed.launched())
+        training_pass = distributed.AllReducedPass(run.training_pass(
+            model, q[mine], mask[mine], batch.actions[mine], mode[mine], loop.shards))
+    else:
+        training_pass = run.training_pass(model, q, mask, batch.actions, mode, loop.shards)
+    with training_pass as bptt:
         for epoch in bar:
             loss, mse, grads = bptt(loop.open_ratio)
             if first_loss is None:

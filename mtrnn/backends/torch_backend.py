@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import torch
 
+from mtrnn.backends.sums import Result, normalise
+
 name = "torch"
 EPS = 1e-12
 
@@ -49,20 +51,25 @@ class TrainingPass:
         self.q, self.mask = q.to(p), mask.to(p)
         self.mode = mode.to(p)
         self.actions = actions.to(p.device)
-        self.n_targets = max(float(self.mask[:, 1:].sum()), 1.0)
+        self.n_targets = float(self.mask[:, 1:].sum())
 
     def __call__(self, open_ratio: float = 1.0) -> tuple[float, float, dict[str, torch.Tensor]]:
+        return normalise(self.sums(open_ratio))
+
+    def sums(self, open_ratio: float = 1.0) -> Result:
+        """One epoch's sums over the rows: KL loss, squared error, and the loss's gradients
+        (what `mtrnn.distributed` adds across ranks)."""
         named = list(self.model.named_parameters())
-        B = self.q.shape[0]
         with torch.enable_grad():
             y = rollout(self.model, self.q, self.actions, self.mode, open_ratio)
-            loss = kl_loss(self.q, self.mask, y) / B
+            loss = kl_loss(self.q, self.mask, y)
             grads = torch.autograd.grad(loss, [p for _, p in named], allow_unused=True)
         with torch.no_grad():
             sq = ((self.mask[:, 1:] * (y[:, 1:] - self.q[:, 1:])) ** 2).sum()
         out = {n: (torch.zeros_like(p) if g is None else g)
                for (n, p), g in zip(named, grads, strict=True)}
-        return float(loss.detach()), float(sq) / self.n_targets, out
+        return Result(kl=float(loss.detach()), sq_err=float(sq), n_targets=self.n_targets,
+                      rows=self.q.shape[0], grads=out)
 
     def close(self) -> None:
         pass
