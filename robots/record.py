@@ -2,14 +2,19 @@
 
     python -m robots.record                # the 24 shipped sequences into data/demos/
     python -m robots.record --out /tmp/d   # elsewhere
+    python -m robots.record corpus=large   # 152 sequences into data/demos_large/ (not shipped)
 
 The set is Arie et al. (2011) Sec 3.1's: the robot's own RK, RL, UK, UL at object offsets -2, 0,
 +2 cm, and the demonstrator's at views 0, +15, -15 deg (RL is recorded in self mode too, as the
-reference for judging imitation; training leaves it out). Recording is deterministic: on one
-machine the files are the same byte for byte; across CPUs MuJoCo's floats may differ in the last
-bits (measured: ~1e-9 in P, ~1e-6 in the block pose), which `tests/test_demos.py` allows for with
-a stated tolerance. It is all-or-nothing, and `--out` never replaces a folder that holds anything
-but a previous recording (see `robots.demos.write_demos`).
+reference for judging imitation; training leaves it out). The `large` corpus, for training at
+scale (`loop.distributed`, docs/sweeps.md), is the same four actions at 17 offsets (-2..+2 cm in
+0.25 cm steps) and 21 views (-25..+25 deg in 2.5 deg steps): 152 sequences.
+
+Recording is deterministic: on one machine the files are the same byte for byte; across CPUs
+MuJoCo's floats may differ in the last bits (measured: ~1e-9 in P, ~1e-6 in the block pose),
+which `tests/test_demos.py` allows for with a stated tolerance. It is all-or-nothing, and
+`--out` never replaces a folder that holds anything but a previous recording (see
+`robots.demos.write_demos`).
 """
 
 from __future__ import annotations
@@ -26,38 +31,50 @@ from robots.outcome import ACTIONS, judge
 from robots.teacher import Teacher
 from runio.cli import Parser, guarded
 
-OFFSETS_CM = (-2.0, 0.0, 2.0)
-VIEWS_DEG = (0.0, 15.0, -15.0)
-DEFAULT_OUT = Path(__file__).resolve().parent.parent / "data" / "demos"
+DATA = Path(__file__).resolve().parent.parent / "data"
+#: corpus -> (self-mode object offsets in cm, demonstrator views in deg, default folder)
+CORPORA = {
+    "shipped": ((-2.0, 0.0, 2.0), (0.0, 15.0, -15.0), DATA / "demos"),
+    "large": (tuple(-2.0 + 0.25 * i for i in range(17)),
+              tuple(-25.0 + 2.5 * i for i in range(21)), DATA / "demos_large"),
+}
+OFFSETS_CM, VIEWS_DEG, DEFAULT_OUT = CORPORA["shipped"]
 
 
-def sequence_plan() -> list[tuple[str, str, float, float]]:
-    """(action, mode, offset_cm, view_deg) of every shipped sequence, in file order."""
-    plan = [(a, "self", o, 0.0) for a in ACTIONS for o in OFFSETS_CM]
-    plan += [(a, "other", 0.0, v) for a in ACTIONS for v in VIEWS_DEG]
+def sequence_plan(corpus: str = "shipped") -> list[tuple[str, str, float, float]]:
+    """(action, mode, offset_cm, view_deg) of every sequence of `corpus`, in file order."""
+    offsets, views, _ = CORPORA[corpus]
+    plan = [(a, "self", o, 0.0) for a in ACTIONS for o in offsets]
+    plan += [(a, "other", 0.0, v) for a in ACTIONS for v in views]
     return plan
 
 
 def file_name(action: str, mode: str, offset_cm: float, view_deg: float) -> str:
     if mode == "self":
-        return f"self_{action}_offset{offset_cm:+.0f}cm.npz"
-    return f"other_{action}_view{view_deg:+.0f}deg.npz"
+        return f"self_{action}_offset{offset_cm:+g}cm.npz"
+    return f"other_{action}_view{view_deg:+g}deg.npz"
 
 
-def record(out: Path | str = DEFAULT_OUT, on_sequence: Callable[[int, dict], None] | None = None,
-           verbose: bool = True) -> dict:
-    """Record every sequence of `sequence_plan` and write them to `out`; returns the index.
+def record(out: Path | str | None = None,
+           on_sequence: Callable[[int, dict], None] | None = None, verbose: bool = True,
+           corpus: str = "shipped") -> dict:
+    """Record every sequence of `sequence_plan(corpus)` and write them to `out` (default: the
+    corpus's folder); returns the index.
 
     `on_sequence(i, entry)` is called after each sequence is recorded (before anything is
     written); an exception raised there aborts the recording and leaves `out` untouched.
     """
+    if corpus not in CORPORA:
+        raise RecordError(f"corpus must be one of {', '.join(CORPORA)}, got {corpus!r}")
+    out = CORPORA[corpus][2] if out is None else out
     problems = replaceable_problems(out)
     if problems:             # before the recording's seconds are spent
         raise RecordError(problems[0])
     teacher = Teacher()
     files, entries = {}, []
     t0 = time.perf_counter()
-    for i, (action, mode, off, view) in enumerate(sequence_plan()):
+    plan = sequence_plan(corpus)
+    for i, (action, mode, off, view) in enumerate(plan):
         ep = teacher.run(action, mode=mode, offset_cm=off, view_deg=view)
         arrays = ep.arrays()
         outcome = judge(arrays["block"])
@@ -70,7 +87,7 @@ def record(out: Path | str = DEFAULT_OUT, on_sequence: Callable[[int, dict], Non
         }
         entries.append(entry)
         if verbose:
-            print(f"[{i + 1:2d}/24] {name:32s} {entry['steps']:3d} steps  outcome "
+            print(f"[{i + 1:2d}/{len(plan)}] {name:32s} {entry['steps']:3d} steps  outcome "
                   f"{outcome.label} {'ok' if entry['outcome_ok'] else 'FAILED'}", flush=True)
         if on_sequence is not None:
             on_sequence(i, entry)
@@ -98,10 +115,18 @@ def record(out: Path | str = DEFAULT_OUT, on_sequence: Callable[[int, dict], Non
 
 def main(argv: list[str] | None = None) -> int:
     ap = Parser(prog="python -m robots.record", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="output folder (default: data/demos, or data/demos_large for large)")
+    ap.add_argument("--corpus", choices=tuple(CORPORA), default="shipped",
+                    help="shipped: the 24 sequences of the paper's set; large: 152 (also "
+                         "written corpus=large)")
     ap.add_argument("--quiet", action="store_true")
+    # `corpus=large`, as the Hydra commands write their keys
+    argv = [f"--corpus={a.split('=', 1)[1]}" if a.startswith("corpus=") else a
+            for a in (sys.argv[1:] if argv is None else argv)]
     args = ap.parse_args(argv)
-    index = guarded(ap.prog, lambda: record(args.out, verbose=not args.quiet))
+    index = guarded(ap.prog, lambda: record(args.out, verbose=not args.quiet,
+                                            corpus=args.corpus))
     return 0 if all(e["outcome_ok"] for e in index["sequences"]) else 1
 
 
