@@ -35,7 +35,9 @@ def _config_error(e: BaseException) -> str:
     from runio.checks import omegaconf_message
 
     msg = omegaconf_message(e)
-    if "Could not find 'hydra/launcher/" in msg or "Could not find 'hydra/sweeper/" in msg:
+    if "'hydra/launcher/ray'" in msg:
+        msg += " (the Ray launcher is an extra: pip install -e '.[ray]')"
+    elif "Could not find 'hydra/launcher/" in msg or "Could not find 'hydra/sweeper/" in msg:
         msg += " (the sweep launchers and sweepers are extras: pip install -e '.[sweep]')"
     return msg
 

@@ -24,9 +24,11 @@ def command(args, cwd, timeout=600):
                           timeout=timeout)
 
 
-@pytest.mark.parametrize("launcher", ["joblib", "local"])
-def test_a_parallel_sweep_runs_every_job_and_is_reported(tmp_path, launcher):
-    pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
+@pytest.mark.parametrize("launcher,plugin", [
+    ("joblib", "hydra_joblib_launcher"), ("local", "hydra_joblib_launcher"),
+    ("ray_local", "hydra_ray_launcher")])     # a local Ray cluster, started by the launcher
+def test_a_parallel_sweep_runs_every_job_and_is_reported(tmp_path, launcher, plugin):
+    pytest.importorskip(f"hydra_plugins.{plugin}")
     sweep = tmp_path / "sweep"
     r = command([str(ROOT / "train.py"), "-m", "model.seed=0,1", f"hydra/launcher={launcher}",
                  "threads=1", *TINY, f"hydra.sweep.dir={sweep}"], tmp_path)
@@ -59,10 +61,12 @@ def test_a_parallel_sweep_runs_every_job_and_is_reported(tmp_path, launcher):
     (["hydra/launcher=lokal"], "Could not find 'hydra/launcher/lokal'"),
     (["hydra/launcher=joblib", "experiment=pipeline", "pipeline.goal=nowhere"],
      "pipeline.goal: unknown goal 'nowhere'"),
+    (["hydra/launcher=ray_local", "loop.epochs=0"], "loop.epochs must be >= 1, got 0"),
 ])
 def test_a_config_typo_under_a_parallel_sweep_is_one_line_before_any_job(tmp_path, typo,
                                                                          needle):
-    pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
+    pytest.importorskip("hydra_plugins.hydra_ray_launcher" if "ray" in typo[0]
+                        else "hydra_plugins.hydra_joblib_launcher")
     r = command([str(ROOT / "train.py"), "-m", "model.seed=0,1", *typo, f"data.root={DEMOS}",
                  "hydra.sweep.dir=sweep"], tmp_path, timeout=120)
     assert r.returncode == 2
@@ -118,6 +122,28 @@ def test_an_unknown_objective_is_one_clear_error():
         objective(s, "msee")
     with pytest.raises(ValueError, match="is not a number"):
         objective(s, "actions")
+
+
+def test_the_ray_cluster_config_composes_with_the_apps_config():
+    """An existing Ray cluster is not started here: its config composes over the Ray
+    launcher's, with the cluster's address and the cores per job; the jobs' config is the same
+    as without it."""
+    pytest.importorskip("hydra_plugins.hydra_ray_launcher")
+    from hydra import compose, initialize_config_dir
+    from hydra.core.config_store import ConfigStore
+
+    from runio.overrides import CONF
+
+    ConfigStore.instance().store(name="train_schema", node=TrainApp)
+    with initialize_config_dir(config_dir=str(CONF), version_base=None):
+        cfg = compose("train", overrides=["hydra/launcher=ray_cluster",
+                                          "hydra.launcher.ray.init.address=head:6379"],
+                      return_hydra_config=True)
+        plain = compose("train")
+    launcher = cfg.hydra.launcher
+    assert launcher._target_.endswith("ray_launcher.RayLauncher")
+    assert launcher.ray.init.address == "head:6379" and launcher.ray.remote.num_cpus == 2
+    assert {k: v for k, v in cfg.items() if k != "hydra"} == dict(plain)
 
 
 def test_the_slurm_launcher_config_composes_with_the_apps_config():
