@@ -37,7 +37,7 @@ class Architecture:
         self.cfg, self.dtype = cfg, dtype
         self.gen = torch.Generator().manual_seed(seed)
         def geometry(f):
-            return (f.size, tuple(f.shape))
+            return (f.size, tuple(f.shape), f.circular)
 
         order = sorted(range(len(cfg.fields)), key=lambda i: geometry(cfg.fields[i]))
         self.banks: list[_Bank] = []
@@ -46,11 +46,11 @@ class Architecture:
         by_geom: dict[tuple, list[int]] = {}   # same size and shape: one product per step
         for i in order:
             by_geom.setdefault(geometry(cfg.fields[i]), []).append(i)
-        for (n, _), idx in by_geom.items():
+        for (n, _, _), idx in by_geom.items():
             kernels = [cfg.fields[i].kernel for i in idx]
             shared = all(k == kernels[0] for k in kernels)
-            xy = cfg.fields[idx[0]].coords()
-            mats = [torch.as_tensor(k.matrix_at(xy), dtype=dtype) for k in
+            xy, periods = cfg.fields[idx[0]].coords(), cfg.fields[idx[0]].periods()
+            mats = [torch.as_tensor(k.matrix_at(xy, periods), dtype=dtype) for k in
                     (kernels[:1] if shared else kernels)]
             K = mats[0] if shared else torch.stack(mats)
             self.banks.append(_Bank(idx, n, off, K.contiguous(), shared))
@@ -137,7 +137,11 @@ class Architecture:
         else:
             raise ArchitectureError(f"input target {target!r}: unknown population {pop!r} of "
                                     f"{fname} (has {f.populations})")
-        d2 = torch.as_tensor(((f.coords() - c) ** 2).sum(1), dtype=self.dtype)
+        diff = np.abs(f.coords() - c)
+        if f.circular:                        # the shorter way round (cosivina's circularGauss)
+            n = np.asarray(f.periods(), float)
+            diff = np.minimum(np.mod(diff, n), n - np.mod(diff, n))
+        d2 = torch.as_tensor((diff ** 2).sum(1), dtype=self.dtype)
         sig = f.pop_sigma if sigma is None else sigma
         out[self.slices[fname]] = amplitude * f.k * torch.exp(-d2 / (2 * sig**2))
         return out
@@ -173,6 +177,7 @@ class Architecture:
         self._applied: dict[str, tuple[str, float]] = {}
         self.S_ext = torch.zeros(self.N, dtype=self.dtype)
         self.t = 0.0
+        self._first = True
         # preallocated buffers and their per-bank views: a step allocates nothing
         self._f = torch.empty(self.N, dtype=self.dtype)
         self._lat = torch.empty(self.N, dtype=self.dtype)
@@ -198,13 +203,22 @@ class Architecture:
         return f
 
     def step(self) -> None:
+        """One Euler step: u(n+1) = u(n) + dt/tau (-u(n) + h + S_ext + S_coupling + lateral),
+        the lateral input from f(u(n)), the state this step starts from (`order: euler`). With
+        `order: cosivina` the first step after `reset` has no lateral input, as in cosivina,
+        whose interaction elements start with a zero output and are stepped after their field;
+        every later step is the same."""
         u, lat = self.u, self._lat
-        self.output(u, out=self._f)
-        for b, fb, out in self._views:
-            if b.shared:
-                torch.mm(fb, b.kernel, out=out)
-            else:
-                torch.bmm(fb, b.kernel, out=out)
+        if self._first and self.cfg.order == "cosivina":
+            lat.zero_()
+        else:
+            self.output(u, out=self._f)
+            for b, fb, out in self._views:
+                if b.shared:
+                    torch.mm(fb, b.kernel, out=out)
+                else:
+                    torch.bmm(fb, b.kernel, out=out)
+        self._first = False
         lat.add_(self._drive)
         if self.sources:
             # gates change seldom: recompute the coupling input only when they do

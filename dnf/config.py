@@ -33,6 +33,7 @@ from runio.checks import build
 #: The most memory a field's lateral-interaction matrices may take (float32 n x n each): a
 #: field of 16,384 neurons; beyond it a typo in `size` would try to allocate terabytes.
 MAX_KERNEL_BYTES = 1 << 30
+ORDERS = ("euler", "cosivina")
 
 
 class ArchitectureError(ValueError):
@@ -54,6 +55,9 @@ class FieldConfig:
     name: str = ""
     size: int = 60
     shape: list[int] = field(default_factory=list)   # [rows, cols]: a 2-D field
+    # the boundary: circular wraps the kernel's distances and inputs around (a ring; a torus
+    # in 2-D), as cosivina's circular fields; not circular: the field ends at its edges
+    circular: bool = False
     tau: float = 10.0
     h: float = -3.0
     beta: float = 4.0
@@ -80,6 +84,12 @@ class FieldConfig:
             return (np.arange(self.size) + 0.5)[:, None]
         r, c = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
         return np.stack([r.ravel(), c.ravel()], 1) + 0.5
+
+    def periods(self) -> tuple[int, ...] | None:
+        """Neurons along each dimension of a circular field (None: not circular)."""
+        if not self.circular:
+            return None
+        return tuple(self.shape) if self.shape else (self.size,)
 
     def pop_grid(self) -> tuple[int, int]:
         P = max(len(self.populations), 1)
@@ -118,6 +128,9 @@ class ConnectionConfig:
 class ArchitectureConfig:
     name: str = ""
     dt: float = 1.0
+    # euler: each step's lateral input from the state it starts from; cosivina: the same but
+    # for the first step after a reset, which has none (dnf.architecture.Architecture.step)
+    order: str = "euler"
     fields: list[FieldConfig] = field(default_factory=list)
     connections: list[ConnectionConfig] = field(default_factory=list)
 
@@ -134,6 +147,8 @@ class ArchitectureConfig:
             p.append(f"duplicate field name {n!r}")
         if self.dt <= 0:
             p.append(f"dt must be > 0, got {self.dt}")
+        if self.order not in ORDERS:
+            p.append(f"order must be one of {', '.join(ORDERS)}, got {self.order!r}")
         for f in self.fields:
             w = f"field {f.name or '<unnamed>'}"
             if not f.name or "." in f.name:

@@ -10,6 +10,21 @@ does the same for neurons at any positions (a 2-D field: w of the Euclidean dist
 - `mexican_hat`: A exp(-d^2 / 2 sigma^2) - A_inh exp(-d^2 / 2 sigma_inh^2) - w_inhib;
 - any kernel with `cutoff`: w = 0 beyond that distance (limited range, so separate bumps do not
   compete: multi-bump working memory, Erlhagen 2014 Sec 3, OML and CSGL).
+
+The conventions of the DNF toolkits (cosivina's `LateralInteractions1D/2D`, cedar's kernels),
+for comparing results with them (`matrix_at`, `tests/test_dnf_conventions.py`):
+
+- `normalized`: each local Gaussian is divided by its sum over the kernel's samples before it
+  is scaled by its amplitude (so A is the excitation's total weight, not its peak);
+- `cutoff_factor`: the local Gaussians are truncated beyond ceil(cutoff_factor x the larger
+  sigma of the non-zero ones), while the global inhibition stays on every neuron (unlike
+  `cutoff`, which cuts the whole kernel);
+- a field's boundary (`FieldConfig.circular`): on a circular field the distance wraps around
+  (a ring, or a torus in 2-D), each neuron counted once: offsets -floor((n-1)/2) ..
+  ceil((n-1)/2) along a dimension of n neurons, as cosivina's circular convolution.
+
+cosivina's defaults are normalized, cutoff_factor 5 and circular; ours are the papers' plain
+kernel (not normalized, no cutoff, a non-circular field), as the shipped architectures use.
 """
 
 from __future__ import annotations
@@ -31,6 +46,8 @@ class KernelConfig:
     A_inh: float = 0.0          # mexican_hat: inhibitory Gaussian amplitude
     sigma_inh: float = 10.0     # mexican_hat: its width
     cutoff: float = 0.0         # > 0: no interaction beyond this distance (neurons)
+    normalized: bool = False    # local Gaussians divided by their sum over the kernel's samples
+    cutoff_factor: float = 0.0  # > 0: local terms cut beyond this many sigmas; global stays
 
     def validate(self, where: str) -> list[str]:
         p = []
@@ -42,6 +59,8 @@ class KernelConfig:
             p.append(f"{where}: kernel.sigma_inh must be > 0, got {self.sigma_inh}")
         if self.cutoff < 0:
             p.append(f"{where}: kernel cutoff must be >= 0")
+        if self.cutoff_factor < 0:
+            p.append(f"{where}: kernel cutoff_factor must be >= 0, got {self.cutoff_factor}")
         return p
 
     def w(self, d: np.ndarray) -> np.ndarray:
@@ -57,11 +76,59 @@ class KernelConfig:
         i = np.arange(n)
         return self.w(i[:, None] - i[None, :])
 
-    def matrix_at(self, coords: np.ndarray) -> np.ndarray:
+    def matrix_at(self, coords: np.ndarray, periods: tuple[int, ...] | None = None,
+                  ) -> np.ndarray:
         """Interaction matrix between neurons at `coords` (n, dims): w of their Euclidean
-        distance; a 2-D field's kernel is the radial w(|x - x'|)."""
-        d = np.sqrt(((coords[:, None, :] - coords[None, :, :]) ** 2).sum(-1))
-        return self.w(d)
+        distance; a 2-D field's kernel is the radial w(|x - x'|). `periods` (the field's
+        neurons along each dimension) makes the distance circular (see the module
+        docstring), as `normalized` and `cutoff_factor` change the local terms."""
+        diff = coords[None, :, :] - coords[:, None, :]
+        if periods is None and not self.normalized and not self.cutoff_factor:
+            return self.w(np.sqrt((diff ** 2).sum(-1)))
+        # offsets along each dimension, in the window of samples the kernel has there
+        lo, hi = self._window(coords, periods)
+        if periods is not None:
+            n = np.asarray(periods, float)
+            diff = np.mod(diff + lo, n) - lo
+        inside = np.all((diff >= -lo) & (diff <= hi), axis=-1)
+        d2 = (diff ** 2).sum(-1)
+        w = np.where(inside, self._local(d2, lo, hi), 0.0) - self.w_inhib
+        if self.cutoff > 0:
+            w = np.where(np.sqrt(d2) <= self.cutoff, w, 0.0)
+        return w
+
+    def _window(self, coords: np.ndarray, periods) -> tuple[np.ndarray, np.ndarray]:
+        """Offsets -lo .. hi the local terms reach along each dimension (cosivina's
+        kernelRangeLeft and kernelRangeRight)."""
+        extent = np.round(coords.max(0) - coords.min(0)).astype(int) + 1 if periods is None \
+            else np.asarray(periods, int)
+        sigmas = [self.sigma] if self.A != 0 else []
+        if self.kind == "mexican_hat" and self.A_inh != 0:
+            sigmas.append(self.sigma_inh)
+        reach = np.ceil(self.cutoff_factor * max(sigmas, default=0.0)) if self.cutoff_factor \
+            else np.inf
+        if periods is None:
+            lo = hi = np.minimum(reach, extent - 1)
+        else:
+            lo = np.minimum(reach, np.floor((extent - 1) / 2))
+            hi = np.minimum(reach, np.ceil((extent - 1) / 2))
+        return np.asarray(lo, float), np.asarray(hi, float)
+
+    def _local(self, d2: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+        """The Gaussian terms at squared distances d2, each divided by its sum over the
+        window's samples when `normalized`."""
+        def gauss(sigma: float) -> np.ndarray:
+            g = np.exp(-d2 / (2 * sigma**2))
+            if self.normalized:
+                # separable: the sum over the box of samples is the product of 1-D sums
+                z = np.prod([np.exp(-np.arange(-a, b + 1) ** 2 / (2 * sigma**2)).sum()
+                             for a, b in zip(lo, hi, strict=True)])
+                g = g / z
+            return g
+        w = self.A * gauss(self.sigma)
+        if self.kind == "mexican_hat":
+            w = w - self.A_inh * gauss(self.sigma_inh)
+        return w
 
     def W_integral(self, a: float) -> float:
         """Amari's W(a) = integral_0^a w(x) dx (Erlhagen 2014 Eq 5), for gauss_global without
