@@ -15,11 +15,14 @@ history; every reading (winners, bumps) is a function of it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import torch
 
 from dnf.config import ArchitectureConfig, ArchitectureError
+from dnf.hebbian import hebbian_
+from dnf.projection import Projection
 
 
 @dataclass
@@ -108,7 +111,29 @@ class Architecture:
         self.src_width = self.pop_idx.shape[1]
         self.src_thr = self.pop_thr[self.sources] if self.sources else None
         self.forget = [(f, self.slices[f.name]) for f in cfg.fields if f.forget is not None]
+        # graded couplings: projections between dimensions, Hebbian weights, memory traces
+        grid = {f.name: f.grid() for f in cfg.fields}
+        self.projections = [(Projection(c, grid[c.source], grid[c.target]),
+                             self.slices[c.source], self.slices[c.target], c.weight)
+                            for c in cfg.projections]
+        self.learned: dict[str, torch.Tensor] = {}      # the learned state, by name
+        self._weights, self._traces = [], []
+        for i, c in enumerate(cfg.weights):
+            key = f"weights.{i}"
+            self._weights.append((key, c, self.slices[c.source], self.slices[c.target]))
+        for c in cfg.traces:
+            self._traces.append((f"trace.{c.field}", c, self.slices[c.field]))
+        self.graded = bool(self.projections or self._weights or self._traces)
+        self.reset_learned()
         self.reset()
+
+    def reset_learned(self) -> None:
+        """Every Hebbian weight and trace back to its `init` (a new learner)."""
+        for key, c, src, tgt in self._weights:
+            self.learned[key] = torch.full((src.stop - src.start, tgt.stop - tgt.start),
+                                           float(c.init), dtype=self.dtype)
+        for key, c, s in self._traces:
+            self.learned[key] = torch.full((s.stop - s.start,), float(c.init), dtype=self.dtype)
 
     # -- inputs ------------------------------------------------------------------------------
     def profile(self, target: str, amplitude: float = 1.0, sigma: float | None = None,
@@ -209,10 +234,10 @@ class Architecture:
         whose interaction elements start with a zero output and are stepped after their field;
         every later step is the same."""
         u, lat = self.u, self._lat
+        self.output(u, out=self._f)
         if self._first and self.cfg.order == "cosivina":
             lat.zero_()
         else:
-            self.output(u, out=self._f)
             for b, fb, out in self._views:
                 if b.shared:
                     torch.mm(fb, b.kernel, out=out)
@@ -220,6 +245,8 @@ class Architecture:
                     torch.bmm(fb, b.kernel, out=out)
         self._first = False
         lat.add_(self._drive)
+        if self.graded:
+            learn = self._graded_input(lat)
         if self.sources:
             # gates change seldom: recompute the coupling input only when they do
             g = u.index_select(0, self.src_flat).view(-1, self.src_width).amax(-1) \
@@ -229,6 +256,9 @@ class Architecture:
                 self._Sc = self.Ct[g].sum(0) if bool(g.any()) else torch.zeros_like(u)
             lat.add_(self._Sc)
         u.mul_(self._decay).addcmul_(lat, self.rate)   # u + dt/tau (-u + drive + lateral)
+        if self.graded:
+            for W, pre, post, rate in learn:           # from the outputs this step began with
+                hebbian_(W, pre, post, rate)
         if self.any_noise:
             u.addcmul_(torch.randn(self.N, generator=self.gen, dtype=self.dtype), self.noise_amp)
         if self.forget:
@@ -239,6 +269,88 @@ class Architecture:
                 self.h[s] += self.cfg.dt * r * (target - self.h[s])
             torch.add(self.h, self.S_ext, out=self._drive)
         self.t += self.cfg.dt
+
+    def _graded_input(self, lat: torch.Tensor) -> list:
+        """Add the projections', weights' and traces' inputs to `lat`; returns the learning
+        steps (W, pre, post, rate) whose window is open at this step's start."""
+        f = self._f
+        for proj, src, tgt, w in self.projections:
+            lat[tgt].add_(proj(f[src]), alpha=w)
+        learn = []
+        for key, c, src, tgt in self._weights:
+            W = self.learned[key]
+            lat[tgt].add_(f[src] @ W, alpha=c.weight)
+            if c.learn is not None and self._window(c.learn.window):
+                learn.append((W, f[src], f[tgt], self.cfg.dt / c.learn.tau))
+        for key, c, s in self._traces:
+            P = self.learned[key]
+            lat[s].add_(P, alpha=c.weight)
+            if self._window(c.learn.window):
+                learn.append((P, f[s], f[s], self.cfg.dt / c.learn.tau))
+        return learn
+
+    def _window(self, window: str) -> bool:
+        """eps(t) of Eq 2: always, never, a FIELD.pop suprathreshold, or any neuron of FIELD."""
+        if window == "always":
+            return True
+        if window == "never":
+            return False
+        if "." in window:
+            i = self.pop_of[window]
+            return bool(self.u[self.pop_idx[i]].amax() > self.pop_thr[i])
+        s = self.slices[window]
+        return bool((self.u[s] > self.thr[s]).any())
+
+    # -- learned state -----------------------------------------------------------------------
+    def save_learned(self, path: str | Path) -> None:
+        """The learned weights and traces as `<path>.safetensors` + `<path>.json` (the JSON,
+        written last, names the tensors' file and their shapes: a kill leaves the last pair)."""
+        from safetensors.torch import save
+
+        from runio.atomic import write_bytes, write_json
+
+        path = Path(path)
+        data = save({k: v.contiguous() for k, v in self.learned.items()})
+        tensors = path.with_name(f"{path.name}.safetensors")
+        write_bytes(tensors, data)
+        write_json(path.with_name(f"{path.name}.json"), {
+            "format": "dnf-learned/1", "architecture": self.cfg.name, "safetensors":
+            tensors.name, "shapes": {k: list(v.shape) for k, v in self.learned.items()},
+            "t": self.t})
+
+    def load_learned(self, path: str | Path) -> None:
+        """Put a `save_learned` pair back; one ArchitectureError names every problem (a
+        missing or unreadable file, another architecture, a missing, extra or misshapen
+        tensor, NaN) and changes nothing."""
+        import json
+
+        from safetensors.torch import load_file
+
+        path = Path(path)
+        meta_path = path.with_name(f"{path.name}.json")
+        try:
+            meta = json.loads(meta_path.read_text())
+            tensors = load_file(path.with_name(str(meta["safetensors"])))
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            raise ArchitectureError(f"{meta_path}: cannot load learned weights ({e})") from None
+        p = []
+        if meta.get("architecture") != self.cfg.name:
+            p.append(f"saved by architecture {meta.get('architecture')!r}, this is "
+                     f"{self.cfg.name!r}")
+        for k in sorted(set(self.learned) - set(tensors)):
+            p.append(f"{k} missing")
+        for k in sorted(set(tensors) - set(self.learned)):
+            p.append(f"{k} is not a learned coupling of this architecture")
+        for k in sorted(set(tensors) & set(self.learned)):
+            if tuple(tensors[k].shape) != tuple(self.learned[k].shape):
+                p.append(f"{k} has shape {list(tensors[k].shape)}, the coupling "
+                         f"{list(self.learned[k].shape)}")
+            elif not bool(torch.isfinite(tensors[k]).all()):
+                p.append(f"{k} holds NaN or inf")
+        if p:
+            raise ArchitectureError(f"{meta_path}: " + "; ".join(p))
+        for k, v in tensors.items():
+            self.learned[k] = v.to(self.dtype).clone()
 
     def run(self, steps: int, record: bool = True) -> dict[str, np.ndarray]:
         """Advance `steps` Euler steps; returns {field: (steps, size)} of u (the history)."""

@@ -27,7 +27,9 @@ from pathlib import Path
 
 import numpy as np
 
+from dnf.hebbian import TraceConfig, WeightsConfig, learn_problems
 from dnf.kernel import KernelConfig
+from dnf.projection import ProjectionConfig
 from runio.checks import build
 
 #: The most memory a field's lateral-interaction matrices may take (float32 n x n each): a
@@ -54,7 +56,7 @@ class ForgetConfig:
 class FieldConfig:
     name: str = ""
     size: int = 60
-    shape: list[int] = field(default_factory=list)   # [rows, cols]: a 2-D field
+    shape: list[int] = field(default_factory=list)   # [rows, cols] (2-D) or [a, b, c] (3-D)
     # the boundary: circular wraps the kernel's distances and inputs around (a ring; a torus
     # in 2-D), as cosivina's circular fields; not circular: the field ends at its edges
     circular: bool = False
@@ -71,19 +73,28 @@ class FieldConfig:
     forget: ForgetConfig | None = None
 
     def __post_init__(self):
-        if len(self.shape) == 2 and all(isinstance(d, int) and d > 0 for d in self.shape):
-            self.size = self.shape[0] * self.shape[1]
+        if 2 <= len(self.shape) <= 3 and all(isinstance(d, int) and d > 0 for d in self.shape):
+            self.size = int(np.prod(self.shape))
 
     @property
     def dims(self) -> int:
-        return 2 if self.shape else 1
+        """0 for a node (one neuron, no shape), 1 for a field of `size`, else len(shape)."""
+        if self.shape:
+            return len(self.shape)
+        return 0 if self.size == 1 else 1
+
+    def grid(self) -> tuple[int, ...]:
+        """Neurons along each dimension (a node: none)."""
+        if self.shape:
+            return tuple(self.shape)
+        return () if self.size == 1 else (self.size,)
 
     def coords(self) -> np.ndarray:
-        """(size, dims) position of each neuron (grid steps, centred in its cell)."""
-        if not self.shape:
+        """(size, dims) position of each neuron (grid steps, centred in its cell; a node and
+        a 1-D field: one column), in the order of the flat state (row-major)."""
+        if len(self.shape) < 2:
             return (np.arange(self.size) + 0.5)[:, None]
-        r, c = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
-        return np.stack([r.ravel(), c.ravel()], 1) + 0.5
+        return np.indices(self.shape).reshape(len(self.shape), -1).T + 0.5
 
     def periods(self) -> tuple[int, ...] | None:
         """Neurons along each dimension of a circular field (None: not circular)."""
@@ -133,6 +144,11 @@ class ArchitectureConfig:
     order: str = "euler"
     fields: list[FieldConfig] = field(default_factory=list)
     connections: list[ConnectionConfig] = field(default_factory=list)
+    # graded couplings between fields of any dimension (dnf.projection), Hebbian weights and
+    # memory traces (dnf.hebbian)
+    projections: list[ProjectionConfig] = field(default_factory=list)
+    weights: list[WeightsConfig] = field(default_factory=list)
+    traces: list[TraceConfig] = field(default_factory=list)
 
     def field(self, name: str) -> FieldConfig:
         for f in self.fields:
@@ -162,9 +178,12 @@ class ArchitectureConfig:
                     p.append(f"{w}: {k} must be > 0, got {getattr(f, k)}")
             if f.noise < 0:
                 p.append(f"{w}: noise must be >= 0, got {f.noise}")
-            if f.shape and (len(f.shape) != 2 or not all(isinstance(d, int) and d > 0
-                                                         for d in f.shape)):
-                p.append(f"{w}: shape must be [rows, cols] of positive integers, got {f.shape}")
+            if f.shape and (len(f.shape) not in (2, 3) or not all(isinstance(d, int) and d > 0
+                                                                  for d in f.shape)):
+                p.append(f"{w}: shape must be [rows, cols] or [a, b, c] of positive integers, "
+                         f"got {f.shape}")
+            if len(f.shape) == 3 and f.populations:
+                p.append(f"{w}: a 3-D field has no populations (couple it by projections)")
             if f.output not in ("sigmoid", "step"):
                 p.append(f"{w}: output must be sigmoid or step, got {f.output!r}")
             if f.tau > 0 and self.dt > f.tau:
@@ -189,6 +208,46 @@ class ArchitectureConfig:
                 problem = self.resolve_problem(ref, whole_field=end == "target")
                 if problem:
                     p.append(f"connection {i} ({c.source} -> {c.target}): {end} {problem}")
+        p += self._graded_problems()
+        return p
+
+    def _grid(self, name) -> tuple[int, ...] | None:
+        try:
+            return self.field(name).grid()
+        except (KeyError, TypeError):
+            return None
+
+    def _graded_problems(self) -> list[str]:
+        """Projections, Hebbian weights and traces: known fields, compatible dimensions, and
+        learning rules only where learning is allowed."""
+        p = []
+
+        def window(ref):
+            return self.resolve_problem(ref, whole_field=True)
+
+        for i, c in enumerate(self.projections):
+            w = f"projection {i} ({c.source} -> {c.target})"
+            for end in ("source", "target"):
+                if self._grid(getattr(c, end)) is None:
+                    p.append(f"{w}: unknown field {getattr(c, end)!r}")
+            p += c.problems(w, self._grid(c.source), self._grid(c.target))
+        for i, c in enumerate(self.weights):
+            w = f"weights {i} ({c.source} -> {c.target})"
+            for end in ("source", "target"):
+                if self._grid(getattr(c, end)) is None:
+                    p.append(f"{w}: unknown field {getattr(c, end)!r}")
+            if c.frozen and c.learn is not None:
+                p.append(f"{w}: a learning rule on a frozen coupling (drop learn, or frozen)")
+            p += learn_problems(w, c.learn, window)
+        seen = set()
+        for i, c in enumerate(self.traces):
+            w = f"trace {i} ({c.field})"
+            if self._grid(c.field) is None:
+                p.append(f"{w}: unknown field {c.field!r}")
+            if c.field in seen:
+                p.append(f"{w}: field {c.field!r} has a trace already")
+            seen.add(c.field)
+            p += learn_problems(w, c.learn, window)
         return p
 
     def resolve_problem(self, ref: str, whole_field: bool = False) -> str | None:
