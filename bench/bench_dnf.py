@@ -8,7 +8,9 @@ Prints steps/s of 100 stacked 100-neuron fields sharing a kernel (one GEMM a ste
 kernel each (a batched product), beside one field stepped 100 times as the baseline measured in
 the same run; then the time of one step of conf/dnf/joint_action.yaml, bare and inside the
 whole-construction scenario (Silva 2016 Exp 5: inputs and gates changing as the task goes
-on), and the scenario's simulated seconds per wall second with the robot loop.
+on), and the scenario's simulated seconds per wall second with the robot loop; then learning
+(NARLE Eq 2, dnf/hebbian.py): two 100-neuron fields with a 100 x 100 Hebbian coupling, and
+the 100 fields with a memory trace each, learning on, against the same without learning.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from pathlib import Path
 import torch
 
 from dnf import Architecture, ArchitectureConfig, FieldConfig, KernelConfig, load
+from dnf.hebbian import LearnConfig, TraceConfig, WeightsConfig
 from runio.process import flush_denormals
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -74,6 +77,24 @@ def main() -> None:
     print(f"  inside scenario exp5 ({len(spent)} steps): {us:.0f} us per step (target <= 200 us);"
           f" with the robot loop {tl['end_s'] / tl['wall_s']:.0f} s simulated per s "
           f"({1e6 * tl['wall_s'] / tl['steps']:.0f} us per 50 ms step)")
+    learning(k)
+
+
+def learning(k: KernelConfig) -> None:
+    two = [FieldConfig(name=n, size=100, tau=10, kernel=k) for n in ("u1", "u2")]
+    for window in ("never", "always"):
+        a = Architecture(ArchitectureConfig(fields=two, weights=[WeightsConfig(
+            source="u1", target="u2", learn=LearnConfig(tau=50, window=window))]))
+        print(f"2 fields x 100 neurons, a 100 x 100 Hebbian coupling, learning "
+              f"{'on ' if window == 'always' else 'off'}: {rate(a, 3000):9.0f} steps/s")
+    fields = [FieldConfig(name=f"f{i}", size=100, tau=10, populations=["a", "b"], kernel=k)
+              for i in range(100)]
+    for window in ("never", "always"):
+        a = Architecture(ArchitectureConfig(fields=fields, traces=[
+            TraceConfig(field=f"f{i}", learn=LearnConfig(tau=200, window=window))
+            for i in range(100)]))
+        print(f"100 fields x 100 neurons, a memory trace each, learning "
+              f"{'on ' if window == 'always' else 'off'}: {rate(a, 1000):9.0f} steps/s")
 
 
 if __name__ == "__main__":

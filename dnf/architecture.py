@@ -116,24 +116,40 @@ class Architecture:
         self.projections = [(Projection(c, grid[c.source], grid[c.target]),
                              self.slices[c.source], self.slices[c.target], c.weight)
                             for c in cfg.projections]
-        self.learned: dict[str, torch.Tensor] = {}      # the learned state, by name
-        self._weights, self._traces = [], []
+        # the learned state by name: each weights coupling's W (source x target neurons) and
+        # each trace's P, a view into one flat trace vector (all traces stepped at once)
+        self.learned: dict[str, torch.Tensor] = {}
+        self._weights = []
         for i, c in enumerate(cfg.weights):
-            key = f"weights.{i}"
-            self._weights.append((key, c, self.slices[c.source], self.slices[c.target]))
+            src, tgt = self.slices[c.source], self.slices[c.target]
+            self.learned[f"weights.{i}"] = torch.empty(src.stop - src.start,
+                                                       tgt.stop - tgt.start, dtype=dtype)
+            self._weights.append((f"weights.{i}", c, src, tgt))
+        self._P = torch.zeros(self.N, dtype=dtype)
+        self._trace_w = torch.zeros(self.N, dtype=dtype)        # feedback weight per neuron
+        self._trace_rate = torch.zeros(self.N, dtype=dtype)     # dt / tau_l, always-on traces
+        self._gated_traces = []                                 # (slice, window, rate)
         for c in cfg.traces:
-            self._traces.append((f"trace.{c.field}", c, self.slices[c.field]))
+            s = self.slices[c.field]
+            self.learned[f"trace.{c.field}"] = self._P[s]
+            self._trace_w[s] = c.weight
+            rate = cfg.dt / c.learn.tau
+            if c.learn.window == "always":
+                self._trace_rate[s] = rate
+            elif c.learn.window != "never":
+                self._gated_traces.append((s, c.learn.window, rate))
+        self._traces = bool(cfg.traces)
+        self._trace_learns = bool(self._trace_rate.any()) or bool(self._gated_traces)
         self.graded = bool(self.projections or self._weights or self._traces)
         self.reset_learned()
         self.reset()
 
     def reset_learned(self) -> None:
         """Every Hebbian weight and trace back to its `init` (a new learner)."""
-        for key, c, src, tgt in self._weights:
-            self.learned[key] = torch.full((src.stop - src.start, tgt.stop - tgt.start),
-                                           float(c.init), dtype=self.dtype)
-        for key, c, s in self._traces:
-            self.learned[key] = torch.full((s.stop - s.start,), float(c.init), dtype=self.dtype)
+        for key, c, _, _ in self._weights:
+            self.learned[key].fill_(float(c.init))
+        for c in self.cfg.traces:
+            self.learned[f"trace.{c.field}"].fill_(float(c.init))
 
     # -- inputs ------------------------------------------------------------------------------
     def profile(self, target: str, amplitude: float = 1.0, sigma: float | None = None,
@@ -282,11 +298,16 @@ class Architecture:
             lat[tgt].add_(f[src] @ W, alpha=c.weight)
             if c.learn is not None and self._window(c.learn.window):
                 learn.append((W, f[src], f[tgt], self.cfg.dt / c.learn.tau))
-        for key, c, s in self._traces:
-            P = self.learned[key]
-            lat[s].add_(P, alpha=c.weight)
-            if self._window(c.learn.window):
-                learn.append((P, f[s], f[s], self.cfg.dt / c.learn.tau))
+        if self._traces:
+            lat.addcmul_(self._P, self._trace_w)
+            rate = self._trace_rate
+            if self._gated_traces:
+                rate = rate.clone()
+                for s, window, r in self._gated_traces:
+                    if self._window(window):
+                        rate[s] = r
+            if self._trace_learns:
+                learn.append((self._P, f, f, rate))
         return learn
 
     def _window(self, window: str) -> bool:
@@ -350,7 +371,7 @@ class Architecture:
         if p:
             raise ArchitectureError(f"{meta_path}: " + "; ".join(p))
         for k, v in tensors.items():
-            self.learned[k] = v.to(self.dtype).clone()
+            self.learned[k].copy_(v)
 
     def run(self, steps: int, record: bool = True) -> dict[str, np.ndarray]:
         """Advance `steps` Euler steps; returns {field: (steps, size)} of u (the history)."""

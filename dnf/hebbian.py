@@ -53,11 +53,13 @@ class TraceConfig:
     learn: LearnConfig = dataclass_field(default_factory=LearnConfig)
 
 
-def hebbian_(W: torch.Tensor, pre: torch.Tensor, post: torch.Tensor, rate: float) -> None:
-    """One Euler step of Eq 2 in place: W <- (1 - rate) W + rate pre (x) post; a 1-D W (a
-    memory trace) is the diagonal, W <- (1 - rate) W + rate pre * post."""
+def hebbian_(W: torch.Tensor, pre: torch.Tensor, post: torch.Tensor,
+             rate: float | torch.Tensor) -> None:
+    """One Euler step of Eq 2 in place, rate = eps dt / tau_l: W <- (1 - rate) W + rate
+    pre (x) post; a 1-D W (memory traces) is the diagonal, W <- W + rate (pre * post - W),
+    with a rate per neuron (0 where a trace's window is closed or there is no trace)."""
     if W.dim() == 1:
-        W.mul_(1 - rate).addcmul_(pre, post, value=rate)
+        W.addcmul_(rate, pre * post - W)
     else:
         W.addr_(pre, post, beta=1 - rate, alpha=rate)
 
