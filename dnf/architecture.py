@@ -36,7 +36,7 @@ class _Bank:
 
 class Architecture:
     def __init__(self, cfg: ArchitectureConfig, seed: int = 0, dtype=torch.float32):
-        cfg.check()
+        cfg = cfg.check().expanded()
         self.cfg, self.dtype = cfg, dtype
         self.gen = torch.Generator().manual_seed(seed)
         def geometry(f):

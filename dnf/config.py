@@ -22,11 +22,12 @@ pair. `validate()` collects every problem into one message.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
+from dnf.behavior import BehaviorConfig
 from dnf.hebbian import TraceConfig, WeightsConfig, learn_problems
 from dnf.kernel import KernelConfig
 from dnf.projection import ProjectionConfig
@@ -149,6 +150,8 @@ class ArchitectureConfig:
     projections: list[ProjectionConfig] = field(default_factory=list)
     weights: list[WeightsConfig] = field(default_factory=list)
     traces: list[TraceConfig] = field(default_factory=list)
+    # elementary behaviours, each expanded into its fields and projections (dnf.behavior)
+    behaviors: list[BehaviorConfig] = field(default_factory=list)
 
     def field(self, name: str) -> FieldConfig:
         for f in self.fields:
@@ -156,7 +159,20 @@ class ArchitectureConfig:
                 return f
         raise KeyError(name)
 
+    def expanded(self) -> ArchitectureConfig:
+        """The architecture with its elementary behaviours' fields and projections added."""
+        if not self.behaviors:
+            return self
+        fields = [FieldConfig(**d) for b in self.behaviors for d in b.fields()]
+        projections = [pr for b in self.behaviors for pr in b.projections()]
+        return replace(self, fields=self.fields + fields,
+                       projections=self.projections + projections, behaviors=[])
+
     def validate(self) -> list[str]:
+        p = [q for i, b in enumerate(self.behaviors) for q in b.validate(f"behaviors[{i}]")]
+        return p + (self.expanded()._validate() if not p else [])
+
+    def _validate(self) -> list[str]:
         p = []
         names = [f.name for f in self.fields]
         for n in sorted({n for n in names if names.count(n) > 1}):
