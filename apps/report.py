@@ -91,11 +91,15 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--outputs", type=existing_dir, default="outputs")
     ap.add_argument("sweep", nargs="?", type=existing_dir, default=None,
                     help="a sweep folder (python train.py -m ...): one row per run")
+    ap.add_argument("--figures", default="",
+                    help="a sweep's columns, comma-separated (default: every figure)")
+    ap.add_argument("--markdown", action="store_true", help="a sweep's table in Markdown")
     a = ap.parse_args(argv)
     if a.sweep is not None:
         from apps.sweep_report import report as sweep_report
 
-        print(guarded(ap.prog, lambda: sweep_report(a.sweep)))
+        figures = [f for f in a.figures.split(",") if f]
+        print(guarded(ap.prog, lambda: sweep_report(a.sweep, figures, a.markdown)))
         return
     print(guarded(ap.prog, lambda: report(a.outputs)))
 

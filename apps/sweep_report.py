@@ -86,11 +86,20 @@ def fmt(key: str, v) -> str:
     return f"{100 * v:.0f}%"
 
 
-def table(done: list[dict], other: list[dict]) -> str:
+def table(done: list[dict], other: list[dict], figures: list[str] | None = None,
+          markdown: bool = False) -> str:
+    """A row per finished run, a column per figure (all, or `figures` in that order), then
+    mean, min and max; as aligned text, or as a Markdown table."""
     if not done:
         lines = ["no finished runs"]
     else:
         keys = list(dict.fromkeys(k for r in done for k in r["figures"]))
+        if figures:
+            unknown = [f for f in figures if f not in keys]
+            if unknown:
+                raise ValueError(f"--figures: unknown {', '.join(unknown)}; the runs have "
+                                 f"{', '.join(keys)}")
+            keys = list(figures)
         varied = _varied(done + other)
         head = ["run"] + keys
         rows = [[f"{r['job']} {' '.join(varied(r))}".strip()]
@@ -99,9 +108,12 @@ def table(done: list[dict], other: list[dict]) -> str:
             rows.append([name] + [fmt(k, f(xs)) if (xs := [r["figures"][k] for r in done
                                                            if k in r["figures"]]) else "-"
                                   for k in keys])
-        w = [max(len(x[i]) for x in [head] + rows) for i in range(len(head))]
-        lines = ["  ".join(c.rjust(w[i]) if i else c.ljust(w[i]) for i, c in enumerate(x))
-                 for x in [head] + rows]
+        if markdown:
+            lines = ["| " + " | ".join(x) + " |" for x in [head, ["---"] * len(head)] + rows]
+        else:
+            w = [max(len(x[i]) for x in [head] + rows) for i in range(len(head))]
+            lines = ["  ".join(c.rjust(w[i]) if i else c.ljust(w[i]) for i, c in enumerate(x))
+                     for x in [head] + rows]
     for r in other:
         lines.append(f"not finished: {r['job']} {' '.join(r['overrides'])}: {r['reason']}")
     return "\n".join(lines)
@@ -154,7 +166,7 @@ def hparams(done: list[dict], folder: Path) -> None:
                           run_name=".")
 
 
-def report(root: Path) -> str:
+def report(root: Path, figures: list[str] | None = None, markdown: bool = False) -> str:
     """The table (and report.png, tb_report/ and, for an Optuna study, study.png in `root`)."""
     root = Path(root)
     if not jobs(root):
@@ -165,7 +177,7 @@ def report(root: Path) -> str:
         picture(done, root / "report.png")
         hparams(done, root / "tb_report")
         study_picture(root, done)
-    return table(done, other) + best_trial(root)
+    return table(done, other, figures, markdown) + best_trial(root)
 
 
 def study_picture(root: Path, done: list[dict]) -> None:

@@ -23,7 +23,7 @@
 
 The FSN runs behaviours through a task object with `reset() -> state`, `state` and
 `step(action) -> state` (one step of the behaviour; its state changes when the behaviour
-completes). States are compared by equality (hashable), e.g. the tuple of outcome predicates
+completes), and optionally `begin(action)`, called when an FS starts its behaviour. States are compared by equality (hashable), e.g. the tuple of outcome predicates
 a behaviour's condition of satisfaction reads.
 """
 
@@ -129,6 +129,8 @@ class FSN:
         tentative FS (no goal yet) stops at the behaviour's condition of satisfaction, the
         first change of state."""
         fs.reset()
+        if hasattr(task, "begin"):             # a behaviour that sets itself up (a robot's)
+            task.begin(fs.action)
         start = task.state
         state = start
         while ep.steps < self.cfg.max_steps:

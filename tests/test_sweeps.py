@@ -54,6 +54,9 @@ def test_a_parallel_sweep_runs_every_job_and_is_reported(tmp_path, launcher, plu
     assert "not finished: 3 model.seed=3: no summary.json yet" in r.stdout
     assert (sweep / "report.png").stat().st_size > 10_000
     assert sorted(p.name for p in (sweep / "tb_report").iterdir()) == ["0", "1"]
+    r = command(["-m", "apps.report", str(sweep), "--markdown", "--figures", "mse"], tmp_path)
+    assert r.stdout.splitlines()[:3] == ["| run | mse |", "| --- | --- |",
+                                         f"| 0 model.seed=0 | {lines[1].split()[2]} |"]
 
 
 @pytest.mark.parametrize("typo,needle", [
