@@ -23,8 +23,9 @@
 
 The FSN runs behaviours through a task object with `reset() -> state`, `state` and
 `step(action) -> state` (one step of the behaviour; its state changes when the behaviour
-completes), and optionally `begin(action)`, called when an FS starts its behaviour. States are compared by equality (hashable), e.g. the tuple of outcome predicates
-a behaviour's condition of satisfaction reads.
+completes), and optionally `begin(action)`, called when an FS starts its behaviour. States
+are compared by equality (hashable), e.g. the outcome predicate that a behaviour's condition
+of satisfaction reads (`selector.fsn_task`: the HOAP-3).
 """
 
 from __future__ import annotations
