@@ -55,8 +55,10 @@ def test_a_parallel_sweep_runs_every_job_and_is_reported(tmp_path, launcher, plu
     assert (sweep / "report.png").stat().st_size > 10_000
     assert sorted(p.name for p in (sweep / "tb_report").iterdir()) == ["0", "1"]
     r = command(["-m", "apps.report", str(sweep), "--markdown", "--figures", "mse"], tmp_path)
-    assert r.stdout.splitlines()[:3] == ["| run | mse |", "| --- | --- |",
-                                         f"| 0 model.seed=0 | {lines[1].split()[2]} |"]
+    md = r.stdout.splitlines()
+    mse0 = json.loads((sweep / "0" / "summary.json").read_text())["mse"]
+    assert md[:2] == ["| run | mse |", "| --- | --- |"]
+    assert md[2].startswith("| 0 model.seed=0") and md[2].endswith(f" | {mse0:.6f} |")
 
 
 @pytest.mark.parametrize("typo,needle", [
