@@ -75,9 +75,12 @@ def _scratch_run_dir() -> str | None:
     """For a torchrun rank other than 0 (`mtrnn.distributed`: rank 0 alone writes), Hydra's
     run folder and its .hydra/ go to a temporary folder removed at the end, so the ranks do
     not make one run folder each."""
-    if os.environ.get("RANK", "0") == "0" or "WORLD_SIZE" not in os.environ:
+    from mtrnn.distributed import launched
+
+    ranks = launched()
+    if ranks is None or ranks.writes:
         return None
-    scratch = tempfile.mkdtemp(prefix=f"hoap3-train-rank{os.environ['RANK']}-")
+    scratch = tempfile.mkdtemp(prefix=f"hoap3-train-rank{ranks.rank}-")
     sys.argv += [f"hydra.run.dir={scratch}", "hydra.output_subdir=null"]
     return scratch
 

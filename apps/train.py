@@ -315,7 +315,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         "target_mse": cfg.loop.target_mse, "actions": brain.actions,
         "backend": resolve(cfg.backend, cfg.device), "device": cfg.device, "dtype": cfg.dtype,
         "init_from": init_from,
-        "distributed": {"ranks": ranks.world, "backend": "nccl" if "cuda" in device else "gloo"}
+        "distributed": {"ranks": ranks.world, "backend": distributed.backend_for(device)}
         if ranks else None,
         "is": {a: brain.is_of(a).tolist() for a in brain.actions},
         "tpm": {k: {"quantisation_error": brain.maps[k].quantisation_error(x),

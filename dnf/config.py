@@ -80,9 +80,7 @@ class FieldConfig:
     @property
     def dims(self) -> int:
         """0 for a node (one neuron, no shape), 1 for a field of `size`, else len(shape)."""
-        if self.shape:
-            return len(self.shape)
-        return 0 if self.size == 1 else 1
+        return len(self.grid())
 
     def grid(self) -> tuple[int, ...]:
         """Neurons along each dimension (a node: none)."""
@@ -241,25 +239,23 @@ class ArchitectureConfig:
         def window(ref):
             return self.resolve_problem(ref, whole_field=True)
 
+        def unknown(w, *names):
+            return [f"{w}: unknown field {n!r}" for n in names if self._grid(n) is None]
+
         for i, c in enumerate(self.projections):
             w = f"projection {i} ({c.source} -> {c.target})"
-            for end in ("source", "target"):
-                if self._grid(getattr(c, end)) is None:
-                    p.append(f"{w}: unknown field {getattr(c, end)!r}")
+            p += unknown(w, c.source, c.target)
             p += c.problems(w, self._grid(c.source), self._grid(c.target))
         for i, c in enumerate(self.weights):
             w = f"weights {i} ({c.source} -> {c.target})"
-            for end in ("source", "target"):
-                if self._grid(getattr(c, end)) is None:
-                    p.append(f"{w}: unknown field {getattr(c, end)!r}")
+            p += unknown(w, c.source, c.target)
             if c.frozen and c.learn is not None:
                 p.append(f"{w}: a learning rule on a frozen coupling (drop learn, or frozen)")
             p += learn_problems(w, c.learn, window)
         seen = set()
         for i, c in enumerate(self.traces):
             w = f"trace {i} ({c.field})"
-            if self._grid(c.field) is None:
-                p.append(f"{w}: unknown field {c.field!r}")
+            p += unknown(w, c.field)
             if c.field in seen:
                 p.append(f"{w}: field {c.field!r} has a trace already")
             seen.add(c.field)

@@ -61,6 +61,11 @@ def env_problems() -> list[str]:
     return []
 
 
+def backend_for(device: str) -> str:
+    """The process group's backend for a device: nccl on CUDA, gloo elsewhere."""
+    return "nccl" if torch.device(device).type == "cuda" else "gloo"
+
+
 def init(device: str) -> tuple[Ranks, str]:
     """Join the process group (gloo on the CPU, nccl on CUDA); returns this process's ranks
     and its device (`cuda` becomes `cuda:<local rank>`)."""
@@ -72,7 +77,7 @@ def init(device: str) -> tuple[Ranks, str]:
     if cuda and torch.device(device).index is None:
         device = f"cuda:{ranks.local_rank}"
     if not dist.is_initialized():
-        dist.init_process_group("nccl" if cuda else "gloo")
+        dist.init_process_group(backend_for(device))
     return ranks, device
 
 

@@ -72,8 +72,9 @@ class Hoap3Task:
         self.block.append(self.obs.block)
         self._left -= 1
         block = np.asarray(self.block)
-        if reached(self.goal, judge(block), block):
+        outcome = judge(block)
+        if reached(self.goal, outcome, block):
             self.state, self._left = self.goal_name, 0
         if self._left == 0:
-            self.attempts.append((action, self.offset_cm, judge(block).label))
+            self.attempts.append((action, self.offset_cm, outcome.label))
         return self.state
