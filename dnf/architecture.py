@@ -296,7 +296,14 @@ class Architecture:
         for key, c, src, tgt in self._weights:
             W = self.learned[key]
             lat[tgt].add_(f[src] @ W, alpha=c.weight)
-            if c.learn is not None and self._window(c.learn.window):
+            if c.learn is None:
+                continue
+            if c.learn.window == "target":
+                open_ = self.u[tgt] > self.thr[tgt]
+                if bool(open_.any()):
+                    learn.append((W, f[src], f[tgt], open_.to(W.dtype) * (self.cfg.dt
+                                                                          / c.learn.tau)))
+            elif self._window(c.learn.window):
                 learn.append((W, f[src], f[tgt], self.cfg.dt / c.learn.tau))
         if self._traces:
             lat.addcmul_(self._P, self._trace_w)
@@ -304,7 +311,9 @@ class Architecture:
             if self._gated_traces:
                 rate = rate.clone()
                 for s, window, r in self._gated_traces:
-                    if self._window(window):
+                    if window == "target":             # per neuron, where it is on
+                        rate[s] = (self.u[s] > self.thr[s]).to(rate.dtype) * r
+                    elif self._window(window):
                         rate[s] = r
             if self._trace_learns:
                 learn.append((self._P, f, f, rate))

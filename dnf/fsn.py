@@ -52,6 +52,14 @@ class Episode:
     learned: list[tuple] = field(default_factory=list)    # FSs kept in this episode
     discarded: int = 0
     failures: list[tuple] = field(default_factory=list)   # learned FSs that timed out
+    # every step an FS ran: (step, "problem-action->goal" ("?" for a tentative FS), U_p, U_a,
+    # U_g), the history its space-time picture is drawn from
+    trace: list[tuple] = field(default_factory=list)
+
+
+def label(fs: FunctionalSystem) -> str:
+    """An FS by its problem, action and goal ("?": a tentative FS's goal is not known yet)."""
+    return f"{fs.problem}-{fs.action}->{'?' if fs.goal is None else fs.goal}"
 
 
 class FSN:
@@ -138,6 +146,7 @@ class FSN:
             goal = float(state == fs.goal) if fs.goal is not None else float(state != start)
             fs.step(match=float(state == fs.problem), goal=goal,
                     motivation=float(state != self.goal))
+            ep.trace.append((ep.steps, label(fs), fs.U_p, fs.U_a, fs.U_g))
             if fs.on and state == start:       # the behaviour ends at its CoS: the change
                 state = task.step(fs.action)
             elif fs.t_on is not None:          # it ran and is off: done or failed

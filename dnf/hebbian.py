@@ -6,7 +6,10 @@ W are graded neuron-level weights from field u1 to field u2 (u2 gets `weight` x 
 W(x, y)); eps(t) is the learning window, 1 while the architecture opens it (`window`: always,
 never, while a population FIELD.pop is suprathreshold, or while any neuron of a FIELD is, e.g.
 a condition-of-satisfaction node) and 0 otherwise, so outside the window W stays exactly as
-it is. A memory trace (preshape) is the same rule on one field feeding back into it: the
+it is. `window: target` opens it per target neuron, eps(y) = 1 where u2(y) is suprathreshold
+(our choice for learning from a sequence of events: the weights onto one event's neurons learn
+while it is on, and the weights onto the others are not decayed by its window, which a global
+eps would do). A memory trace (preshape) is the same rule on one field feeding back into it: the
 diagonal of Eq 2 with u1 = u2 = u, tau_l dP(x)/dt = eps (-P(x) + f(u(x))^2), and u gets
 `weight` x P(x).
 
@@ -32,7 +35,7 @@ import torch
 @dataclass
 class LearnConfig:
     tau: float = 100.0       # the learning time scale tau_l
-    window: str = "always"   # always | never | FIELD.pop | FIELD: when eps(t) = 1
+    window: str = "always"   # always | never | target | FIELD.pop | FIELD: when eps(t) = 1
 
 
 @dataclass
@@ -57,9 +60,13 @@ def hebbian_(W: torch.Tensor, pre: torch.Tensor, post: torch.Tensor,
              rate: float | torch.Tensor) -> None:
     """One Euler step of Eq 2 in place, rate = eps dt / tau_l: W <- (1 - rate) W + rate
     pre (x) post; a 1-D W (memory traces) is the diagonal, W <- W + rate (pre * post - W),
-    with a rate per neuron (0 where a trace's window is closed or there is no trace)."""
+    with a rate per neuron (0 where a trace's window is closed or there is no trace); a 2-D W
+    with a rate per target neuron (`window: target`) is W(:, y) <- (1 - rate_y) W(:, y) +
+    rate_y pre post_y."""
     if W.dim() == 1:
         W.addcmul_(rate, pre * post - W)
+    elif isinstance(rate, torch.Tensor):
+        W.mul_(1 - rate).addr_(pre, post * rate)
     else:
         W.addr_(pre, post, beta=1 - rate, alpha=rate)
 
@@ -71,7 +78,7 @@ def learn_problems(where: str, learn: LearnConfig | None, window_problem) -> lis
     p = []
     if not learn.tau > 0:
         p.append(f"{where}: learn.tau must be > 0, got {learn.tau}")
-    if learn.window not in ("always", "never"):
+    if learn.window not in ("always", "never", "target"):
         problem = window_problem(learn.window)
         if problem:
             p.append(f"{where}: learn.window {problem}")

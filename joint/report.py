@@ -2,6 +2,7 @@
 
     python -m joint.report                    # the table
     python -m joint.report --pictures docs/img   # also the README's space-time pictures
+    python -m joint.report --plan outputs/learn_plan/plan.yaml   # with a learned plan
 
 For each scenario: the paper's decision sequence (and errors, faces, emotions where it reports
 them) beside ours, and the task times of Silva 2016 Experiment 4 beside the paper's Table 1.
@@ -26,13 +27,25 @@ def main(argv: list[str] | None = None) -> int:
     ap = Parser(prog="python -m joint.report", description=__doc__.splitlines()[0])
     ap.add_argument("--pictures", type=existing_dir, default=None,
                     help="write space-time PNGs into this (existing) folder")
+    ap.add_argument("--plan", default=None,
+                    help="an assembly plan file (python -m joint.learn_plan writes one) swapped "
+                         "in for the shipped plan")
     args = ap.parse_args(argv)
+    plan = None
+    if args.plan is not None:
+        from joint.plan import PlanError
+        from joint.plan import load as load_plan
+        try:
+            plan = load_plan(args.plan)
+        except PlanError as e:
+            ap.error(str(e))
+        print(f"assembly plan: {args.plan}")
     t0 = time.perf_counter()
     rows, times, ok_all = [], {}, True
     for path in sorted((ROOT / "conf" / "scenario").glob("*.yaml")):
         cfg = load_scenario(path)
         want_pic = args.pictures is not None and cfg.name in PICTURES
-        tl, hist = run(cfg, record=want_pic)
+        tl, hist = run(cfg, record=want_pic, plan=plan)
         rep = tl["reproduced"]
         ok = all(rep.values())
         ok_all &= ok

@@ -9,7 +9,10 @@ a decision: the robot says it, then moves; a different winner aborts it (Erlhage
 nut is not handed over once the partner puts the wheel back), and so does a bump that loses its
 support. At the end the act changes the world and its condition of satisfaction inhibits the
 population for `cos_s`, so the field is free for the next decision (as the CoS of Sandamirskaya's
-elementary behaviours). The inferred emotion sets the tempo: speech and movement times scale with it
+elementary behaviours). An act that achieves a sub-goal on the robot's side (attach, insert,
+receive) satisfies every act towards that sub-goal, so a request or a pointing gesture for the
+same part is inhibited too, and a received part ends the partner's simulated hand-over (ASHA).
+The inferred emotion sets the tempo: speech and movement times scale with it
 (Silva 2016 Exp 4: slower for a fearful partner, faster for a happy one).
 """
 
@@ -21,6 +24,9 @@ from dnf.architecture import Architecture
 from joint.partner import Partner
 from joint.world import PARTS, World
 
+# the acts that achieve a sub-goal on the robot's side, and every act towards one
+ACHIEVES = ("attach", "insert", "receive")
+TOWARDS = ACHIEVES + ("request", "point")
 NAMES = {"wheel": "wheel", "nut": "nut", "col1": "first column", "col2": "second column",
          "col3": "third column", "col4": "fourth column", "top": "top floor"}
 
@@ -111,6 +117,7 @@ class Robot:
         self.au_field = {a: f.name for f in arch.cfg.fields if f.name.startswith("AOL_")
                          for a in f.populations}      # which AOL field shows each action unit
         self.subgoals = arch.cfg.field("CSGL_done").populations
+        self.acts = set(arch.cfg.field("AEHA").populations)
 
     # -- perception ---------------------------------------------------------------------------
     def perceive(self, t: float) -> None:
@@ -135,6 +142,13 @@ class Robot:
         for a, until in self.cos_until.items():
             if t < until:
                 want[f"cos.{a}"] = (f"AEHA.{a}", -c.cos)
+                verb, part = verb_part(a)
+                if verb in ACHIEVES:         # the sub-goal is satisfied: every act towards it
+                    for v in TOWARDS:        # is, and a hand-over's end is the partner's too
+                        if f"{v}_{part}" in self.acts and v != verb:
+                            want[f"cos.{v}_{part}"] = (f"AEHA.{v}_{part}", -c.cos)
+                    if verb == "receive":
+                        want[f"cos.partner.{a}"] = (f"ASHA.handover_{part}", -c.cos)
         self.arch.apply_inputs(want)
 
     # -- decision and action ------------------------------------------------------------------

@@ -18,6 +18,7 @@ import torch
 from dnf.architecture import Architecture
 from dnf.config import ArchitectureConfig, load
 from joint.partner import AUS, Partner, StepConfig
+from joint.plan import with_plan
 from joint.robot import Robot, RobotConfig
 from joint.world import SECTIONS, World, WorldConfig
 from runio.checks import build
@@ -153,17 +154,22 @@ def check(timeline: dict, expect: ExpectConfig) -> dict[str, bool]:
 
 def run(cfg: ScenarioConfig, robot_cfg: RobotConfig | None = None,
         arch_cfg: ArchitectureConfig | None = None, dt_s: float = 0.05, seed: int = 0,
-        record: bool = True) -> tuple[dict, dict[str, np.ndarray] | None]:
+        record: bool = True, plan: dict[str, tuple[str, ...]] | None = None
+        ) -> tuple[dict, dict[str, np.ndarray] | None]:
+    """`plan`: an assembly plan swapped in for the shipped one (`joint.plan.with_plan`), in the
+    architecture and in the world's order check."""
     t0 = time.perf_counter()
     flush_denormals()
     arch_cfg = arch_cfg or load(ARCHITECTURE)
+    if plan is not None:
+        arch_cfg = with_plan(arch_cfg, plan)
     robot_cfg = robot_cfg or RobotConfig()
     problems = cfg.validate(arch_cfg) + robot_cfg.validate() + \
         budget_problems(cfg.end_s, dt_s, arch_cfg, record)
     if problems:
         raise ValueError("; ".join(problems))
     arch = Architecture(arch_cfg, seed=seed)
-    world = World(cfg.world)
+    world = World(cfg.world, plan)
     partner = Partner(cfg.partner, world, face=cfg.world.face)
     robot = Robot(arch, world, partner, robot_cfg)
     n = int(round(cfg.end_s / dt_s))

@@ -23,9 +23,16 @@ PARTNER_SUBGOAL = {"wheel": "wheel_H", "nut": "nut_H", "col2": "col2", "col3": "
                    "top": "top"}
 SECTIONS = {"lower": LOWER, "all": ALL}
 # the assembly plan (Erlhagen 2014 Sec 4; Silva 2016 Sec 5.2's column order): what must be
-# done before
-PREREQ = {"nut_R": ("wheel_R",), "nut_H": ("wheel_H",), "col1": ("nut_R", "nut_H"),
-          "col2": ("col1",), "col3": ("col2",), "col4": ("col3",), "top": ("col4",)}
+# done immediately before each sub-goal (joint/plan.py wires it into the architecture; joint/
+# learn_plan.py learns it from a demonstration)
+PLAN = {"wheel_R": ("base",), "wheel_H": ("base",), "nut_R": ("wheel_R",),
+        "nut_H": ("wheel_H",), "col1": ("nut_R", "nut_H"), "col2": ("col1",),
+        "col3": ("col2",), "col4": ("col3",), "top": ("col4",)}
+# where each sub-goal sits on the base: the wheels and nuts on one side, the middle and top
+# sections on the platform across both
+PLACES = {"wheel_R": ("R",), "nut_R": ("R",), "wheel_H": ("H",), "nut_H": ("H",),
+          "col1": ("R", "H"), "col2": ("R", "H"), "col3": ("R", "H"), "col4": ("R", "H"),
+          "top": ("R", "H")}
 
 
 class WorldError(ValueError):
@@ -57,13 +64,14 @@ class WorldConfig:
 
 
 class World:
-    def __init__(self, cfg: WorldConfig):
+    def __init__(self, cfg: WorldConfig, plan: dict[str, tuple[str, ...]] | None = None):
         problems = cfg.validate()
         if problems:
             raise WorldError("; ".join(problems))
         self.robot = {p: cfg.robot.get(p, 0) for p in PARTS}
         self.partner = {p: cfg.partner.get(p, 0) for p in PARTS}
         self.hidden = {p: cfg.hidden.get(p, 0) for p in PARTS}
+        self.plan = PLAN if plan is None else plan
         self.achieved: set[str] = set(cfg.achieved)
         self.initial = frozenset(cfg.achieved)
         self.occluded: set[str] = set()       # partner's parts behind the occluder
@@ -147,7 +155,7 @@ class World:
         return set(SECTIONS[section]) <= self.achieved
 
     def order_violations(self) -> list[str]:
-        """Sub-goals in the log achieved before their prerequisites (the assembly plan)."""
+        """Sub-goals in the log achieved before their prerequisites (the world's plan)."""
         done, bad = set(self.initial), []
         for e in self.log:
             if e.get("undone"):            # a corrected error no longer counts
@@ -155,7 +163,7 @@ class World:
                 if e["subgoal"] in bad:
                     bad.remove(e["subgoal"])
                 continue
-            if not set(PREREQ.get(e["subgoal"], ())) <= done:
+            if not set(self.plan.get(e["subgoal"], ())) <= done:
                 bad.append(e["subgoal"])
             done.add(e["subgoal"])
         return bad

@@ -157,6 +157,7 @@ class Hoap3Env:
         self.offset_cm = 0.0
         self.rng = np.random.default_rng(self.cfg.seed)
         self.arm_target = self.home_arm.copy()
+        self._knock: np.ndarray | None = None     # a wrench for the next control step
 
     # -- set-up ---------------------------------------------------------------------------
     def reset(self, offset_cm: float = 0.0, view_deg: float = 0.0, mode: str = "self",
@@ -181,6 +182,8 @@ class Hoap3Env:
         d.qpos[b + 3:b + 7] = [1, 0, 0, 0]
         d.eq_active[self._grasp] = 0
         d.eq_active[self._glove_grasp] = 0
+        d.xfrc_applied[:] = 0.0
+        self._knock = None
         self.arm_target = self.home_arm.copy()
         d.ctrl[self.scene.arm_act] = self.arm_target
         mujoco.mj_forward(m, d)
@@ -216,11 +219,22 @@ class Hoap3Env:
         if self.mode == "other" and glove_target is not None:
             d.mocap_pos[self._mocap] = glove_target
         self._set_glove_grip(glove_grip and self.mode == "other")
+        if self._knock is not None:
+            d.xfrc_applied[self._block_body] = self._knock
         for _ in range(self.substeps // self.neck_every):
             self._physics(self.neck_every)
             self._track()
             self._update_grasp()
+        if self._knock is not None:
+            d.xfrc_applied[self._block_body] = 0.0
+            self._knock = None
         return self.observe()
+
+    def knock(self, torque_nm=(0.0, 0.0, 0.0), force_n=(0.0, 0.0, 0.0)) -> None:
+        """A perturbation of the block, as an experimenter's flick: the grasp lets go of it and
+        it gets this wrench (world frame, about its centre) for the next control step."""
+        self.data.eq_active[self._grasp] = 0
+        self._knock = np.r_[np.asarray(force_n, float), np.asarray(torque_nm, float)]
 
     def step_scaled(self, p_target: np.ndarray) -> Observation:
         """`step` with the arm target given as a scaled P vector in [0, 1]."""

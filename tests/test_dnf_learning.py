@@ -87,6 +87,43 @@ def test_after_learning_a_peak_in_u1_alone_ignites_u2_at_the_learned_place():
     assert on and abs(where - 35) <= 1
 
 
+def test_a_target_window_learns_each_event_onto_its_own_neurons_and_keeps_the_earlier():
+    """`window: target` (eps per target neuron): pairing u1@10 with u2@35, then u1@30 with
+    u2@5, leaves the first pair's weight as it was once the fields are back at rest (bit for
+    bit), where a window open for the whole field (`always`) decays it during the second.
+    The fields are input-driven (no self-sustained peaks)."""
+    peak = KernelConfig(A=1.0, sigma=2.0, w_inhib=0.2)
+
+    def arch(window):
+        return Architecture(ArchitectureConfig(name="events", fields=[
+            FieldConfig(name="u1", size=50, tau=5.0, h=-3.0, kernel=peak),
+            FieldConfig(name="u2", size=50, tau=5.0, h=-3.0, kernel=peak)],
+            weights=[WeightsConfig(source="u1", target="u2", weight=0.0,
+                                   learn=LearnConfig(tau=10.0, window=window))]),
+            dtype=torch.float64)
+
+    got = {}
+    for window in ("target", "always"):
+        a = arch(window)
+        a.set_input("a", "u1@10.5", 5.0)
+        a.set_input("b", "u2@35.5", 5.0)
+        a.run(60, record=False)
+        first = float(a.learned["weights.0"][10, 35])
+        a.set_input("b", None)
+        a.set_input("a", None)
+        a.run(30, record=False)                          # both fields back to rest
+        kept = float(a.learned["weights.0"][10, 35])
+        a.set_input("a", "u1@30.5", 5.0)
+        a.set_input("b", "u2@5.5", 5.0)
+        a.run(60, record=False)
+        got[window] = (first, kept, float(a.learned["weights.0"][10, 35]),
+                       float(a.learned["weights.0"][30, 5]))
+    first, kept, after, second = got["target"]
+    assert first > 0.9 and after == kept and second > 0.9
+    first, kept, after, second = got["always"]
+    assert after < 0.01 * kept                          # a global window forgot the first
+
+
 def test_a_memory_trace_grows_as_one_minus_exp_and_biases_only_its_place():
     """A peak held at x0 for T steps: P(x0) = 1 - exp(-T / tau_l) (Euler, within 1 %); then
     a uniform input too weak to ignite the field ignites it only where the trace is."""

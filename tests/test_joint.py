@@ -14,7 +14,7 @@ import pytest
 from dnf import Architecture, ArchitectureConfig, FieldConfig, load
 from joint.partner import StepConfig
 from joint.scenario import ARCHITECTURE, ScenarioConfig, load_scenario, merged, run
-from joint.world import PREREQ, World, WorldConfig
+from joint.world import PLAN, World, WorldConfig
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = sorted((ROOT / "conf" / "scenario").glob("*.yaml"))
@@ -89,8 +89,8 @@ def test_whole_construction_completes_in_a_valid_order(runs):
     assert done == {"wheel_R", "wheel_H", "nut_R", "nut_H", "col1", "col2", "col3", "col4",
                     "top"}
     order = [a["subgoal"] for a in tl["achieved"]]
-    for s, pre in PREREQ.items():
-        assert all(order.index(p) < order.index(s) for p in pre), (s, order)
+    for s, pre in PLAN.items():
+        assert all(p == "base" or order.index(p) < order.index(s) for p in pre), (s, order)
     emos = merged([e["emotion"] for e in tl["emotions"] if e["emotion"]])
     assert emos == ["fear", "neutral", "happiness"]
     fear_give = tl["done"][0]["t"] - tl["decisions"][0]["t"]      # the robot's tempo follows

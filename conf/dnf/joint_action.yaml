@@ -339,6 +339,11 @@ connections:
   - {source: AOL_hand.hold_out_hand, target: [AEHA.give_wheel, AEHA.give_nut], weight: 0.5}
   - {source: CSGL_next.wheel_H, target: AEHA.give_wheel, weight: 0.45}
   - {source: OML_robot.wheel, target: AEHA.give_wheel, weight: 0.4}
+  # the robot reads its partner before it takes the initiative (Silva 2016 Sec 2: its decisions
+  # take in the partner's emotional state): a face in view holds the initiative back until
+  # the emotional state layer has inferred a state
+  - {source: AOL_face.face_detected, target: [AEHA.attach_wheel, AEHA.attach_nut, AEHA.insert_col1, AEHA.insert_col4, AEHA.request_wheel, AEHA.request_nut, AEHA.request_col1, AEHA.request_col4], weight: -0.4}
+  - {source: [ESL.neutral, ESL.happiness, ESL.sadness, ESL.anger, ESL.fear, ESL.surprise, ESL.disgust], target: [AEHA.attach_wheel, AEHA.attach_nut, AEHA.insert_col1, AEHA.insert_col4, AEHA.request_wheel, AEHA.request_nut, AEHA.request_col1, AEHA.request_col4], weight: 0.4}
   # receiving what the partner hands over (prepotent: the goal and the part alone nearly decide)
   - {source: IL.give_wheel, target: AEHA.receive_wheel, weight: 0.8}
   - {source: OML_partner.wheel, target: AEHA.receive_wheel, weight: 0.3}
