@@ -126,6 +126,9 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"optim.diverge_factor must be > 1, got {cfg.optim.diverge_factor}")
     if not 0 <= cfg.loop.open_ratio <= 1:
         problems.append(f"loop.open_ratio must be in [0, 1], got {cfg.loop.open_ratio}")
+    if cfg.loop.open_ratio_final is not None and not 0 <= cfg.loop.open_ratio_final <= 1:
+        problems.append(f"loop.open_ratio_final must be in [0, 1] or null, got "
+                        f"{cfg.loop.open_ratio_final}")
     for k in ("epochs", "shards", "checkpoint_every", "log_every"):
         if getattr(cfg.loop, k) < 1:
             problems.append(f"loop.{k} must be >= 1, got {getattr(cfg.loop, k)}")

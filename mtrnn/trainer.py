@@ -52,6 +52,10 @@ class OptimConfig:
 class LoopConfig:
     epochs: int = 1500
     open_ratio: float = 0.7        # share of the real input in the IO input (1: open loop)
+    # a schedule (scheduled sampling, Bengio et al. 2015, NeurIPS): the share goes linearly
+    # from open_ratio at the first epoch to this at the last, so training ends nearer closed
+    # loop; None keeps open_ratio throughout
+    open_ratio_final: float | None = None
     # the paper's figure; the first epoch whose training MSE (with the open_ratio feedback)
     # reaches it is reported. summary.json's `mse` is the paper's open-loop MSE after training.
     target_mse: float = 0.000733
@@ -65,6 +69,14 @@ class LoopConfig:
     # data-parallel over the processes torchrun starts (mtrnn.distributed): each rank trains
     # on its share of the sequences and the gradients are all-reduced; rank 0 alone writes
     distributed: bool = False
+
+
+def open_ratio_at(loop: LoopConfig, epoch: int) -> float:
+    """The share of the real input at `epoch` (`LoopConfig.open_ratio_final`'s schedule)."""
+    if loop.open_ratio_final is None:
+        return loop.open_ratio
+    f = min(1.0, epoch / max(1, loop.epochs - 1))
+    return loop.open_ratio + (loop.open_ratio_final - loop.open_ratio) * f
 
 
 class TrainingDiverged(RuntimeError):
@@ -240,7 +252,7 @@ def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_l
         training_pass = run.training_pass(model, q, mask, batch.actions, mode, loop.shards)
     with training_pass as bptt:
         for epoch in bar:
-            loss, mse, grads = bptt(loop.open_ratio)
+            loss, mse, grads = bptt(open_ratio_at(loop, epoch))
             if first_loss is None:
                 first_loss = loss
             check(epoch, loss)
@@ -274,7 +286,7 @@ def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_l
             if (epoch + 1) % loop.checkpoint_every == 0 or epoch == loop.epochs - 1:
                 pending = epoch
         if pending is not None:
-            check(pending + 1, bptt(loop.open_ratio)[0])   # the last step's weights
+            check(pending + 1, bptt(open_ratio_at(loop, pending + 1))[0])  # the last step's
             if on_checkpoint:
                 on_checkpoint(pending, opt, h)
     return h

@@ -187,3 +187,23 @@ def test_training_reduces_loss_and_divergence_is_caught():
     bad.q[1, 4, 2] = float("nan")
     with pytest.raises(TrainingDiverged, match="epoch 0: loss nan"):
         train_loop(_fake_brain(m), bad, OptimConfig(), LoopConfig(epochs=5, open_ratio=1.0))
+
+
+def test_the_open_ratio_schedule_goes_linearly_to_its_final_share_and_is_used():
+    """`loop.open_ratio_final` (scheduled sampling): open_ratio at the first epoch, the final
+    share at the last, linear between; a schedule that stays put trains bit for bit as no
+    schedule, and one that moves trains otherwise."""
+    from mtrnn.trainer import open_ratio_at, train_loop
+
+    sched = LoopConfig(epochs=5, open_ratio=1.0, open_ratio_final=0.0)
+    assert [open_ratio_at(sched, e) for e in range(5)] == [1.0, 0.75, 0.5, 0.25, 0.0]
+    assert open_ratio_at(LoopConfig(epochs=5, open_ratio=0.7), 3) == 0.7
+
+    def losses(loop):
+        m = small()
+        return train_loop(_fake_brain(m), _batch(m), OptimConfig(lr=0.01), loop)["loss"]
+
+    plain = losses(LoopConfig(epochs=20, open_ratio=0.7))
+    assert losses(LoopConfig(epochs=20, open_ratio=0.7, open_ratio_final=0.7)) == plain
+    moved = losses(LoopConfig(epochs=20, open_ratio=0.7, open_ratio_final=0.2))
+    assert moved[0] == plain[0] and moved[-1] != plain[-1]

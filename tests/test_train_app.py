@@ -120,7 +120,9 @@ def test_bad_values_fail_before_training(tmp_path):
                                         ("model.n_fast=0", "n_fast must be in 1..4096"),
                                         ("model.is_layout=grid",
                                          "is_layout must be random or corners"),
-                                        ("loop.shards=0", "loop.shards must be >= 1")])
+                                        ("loop.shards=0", "loop.shards must be >= 1"),
+                                        ("loop.open_ratio_final=2",
+                                         "loop.open_ratio_final must be in [0, 1]")])
 def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
     r = subprocess.run([sys.executable, str(ROOT / "train.py"), arg,
                         f"hydra.run.dir={tmp_path}/run"], capture_output=True, text=True,
