@@ -30,8 +30,13 @@ def cores() -> int:
 @contextmanager
 def blas_one_thread():
     """numpy's (and numba's) BLAS held to one thread per call."""
-    # one controller per process: finding the BLAS libraries again costs ~1.5 ms an epoch
+    # one controller per process: finding the BLAS libraries again costs ~1.5 ms an epoch.
+    # numba's gemm calls SciPy's own OpenBLAS, which loads only on first use: load it first,
+    # or the controller misses it and every kernel's gemm runs on all cores (two train.py
+    # runs with threads=1 side by side then took 15x as long: docs/results.md)
     if not _BLAS:
+        import scipy.linalg.cython_blas  # noqa: F401
+
         _BLAS.append(ThreadpoolController())
     with _BLAS[0].limit(limits=1, user_api="blas"):
         yield

@@ -1,6 +1,10 @@
 """MTRNN: the numba pass in float32 and float64, its lanes and shards; structure and masks;
 training reduces the loss; divergence is caught."""
 
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -8,6 +12,8 @@ import torch
 from mtrnn import backends
 from mtrnn.model import MTRNN, MTRNNConfig
 from mtrnn.trainer import LoopConfig, OptimConfig, TrainingDiverged
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def small(**kw):
@@ -207,3 +213,20 @@ def test_the_open_ratio_schedule_goes_linearly_to_its_final_share_and_is_used():
     assert losses(LoopConfig(epochs=20, open_ratio=0.7, open_ratio_final=0.7)) == plain
     moved = losses(LoopConfig(epochs=20, open_ratio=0.7, open_ratio_final=0.2))
     assert moved[0] == plain[0] and moved[-1] != plain[-1]
+
+
+def test_blas_one_thread_holds_numbas_blas_too():
+    """numba's gemm calls SciPy's OpenBLAS, a library of its own that loads on first use:
+    `blas_one_thread` must hold it to one thread as well (else `threads=1` runs still use
+    every core in it, and two of them side by side crawl). A fresh process, so the library
+    is not loaded before the block."""
+    code = ("from threadpoolctl import threadpool_info\n"
+            "from mtrnn.threads import blas_one_thread\n"
+            "with blas_one_thread():\n"
+            "    import scipy.linalg.cython_blas\n"
+            "    print(max(i['num_threads'] for i in threadpool_info() "
+            "if i['user_api'] == 'blas'))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       cwd=ROOT, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "1"
