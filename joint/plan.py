@@ -130,13 +130,10 @@ def save(plan: Plan, path: str | Path) -> None:
 
 def load(path: str | Path) -> Plan:
     """A plan file, checked: one error names every problem."""
-    import yaml
+    from runio.checks import read_yaml
 
     path = Path(path)
-    try:
-        d = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as e:
-        raise PlanError(f"{path}: cannot read ({e})".splitlines()[0]) from e
+    d = read_yaml(path, PlanError)
     if not isinstance(d, dict) or set(d) != {"prerequisites"} \
             or not isinstance(d["prerequisites"], dict):
         raise PlanError(f"{path}: expected one key, prerequisites: {{sub-goal: [...]}}")

@@ -21,7 +21,7 @@ from joint.partner import AUS, Partner, StepConfig
 from joint.plan import with_plan
 from joint.robot import Robot, RobotConfig
 from joint.world import SECTIONS, World, WorldConfig
-from runio.checks import build
+from runio.checks import build, read_yaml
 from runio.process import flush_denormals
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -216,13 +216,8 @@ def load_scenario(path: str | Path) -> ScenarioConfig:
     clear error naming the key. (Composed by joint.py through Hydra, the same file gets
     OmegaConf's conversions instead, which read 7 as true for a bool; the values are checked
     alike by `ScenarioConfig.validate`.)"""
-    import yaml
-
     path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as e:
-        raise ValueError(f"{path}: cannot read ({e})".splitlines()[0]) from e
+    raw = read_yaml(path)
     problems: list[str] = []
     cfg = build(ScenarioConfig, raw, "scenario", problems)
     if problems:

@@ -98,6 +98,19 @@ def check_value(tp, v: Any, where: str) -> list[str]:
     return []
 
 
+def read_yaml(path, error: type[Exception] = ValueError) -> Any:
+    """A YAML file's data, or `error` with one line naming the file and why it cannot be read."""
+    from pathlib import Path
+
+    import yaml
+
+    path = Path(path)
+    try:
+        return yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise error(f"{path}: cannot read ({e})".splitlines()[0]) from e
+
+
 def build(cls, data: Any, where: str, problems: list[str], complete: bool = False):
     """A `cls` dataclass from plain data (YAML, JSON), every field type-checked by its
     annotation and nested dataclasses built alike; unknown keys are problems, and with

@@ -27,7 +27,7 @@ import numpy as np
 from dnf.fsn import FSN, FSNConfig
 from dnf.functional_system import FSConfig
 from runio.atomic import write_json
-from runio.checks import build
+from runio.checks import build, read_yaml
 from runio.cli import Parser
 from selector.fsn_task import Hoap3Task, KnockConfig
 
@@ -62,13 +62,7 @@ class FSNAppConfig:
 
 
 def load_config(path: str | Path) -> FSNAppConfig:
-    import yaml
-
-    path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as e:
-        raise ValueError(f"{path}: cannot read ({e})".splitlines()[0]) from e
+    raw = read_yaml(path)
     problems: list[str] = []
     cfg = build(FSNAppConfig, raw, str(path), problems)
     problems += cfg.validate(str(path))
