@@ -3,12 +3,15 @@
     python -m robots.record                # the 24 shipped sequences into data/demos/
     python -m robots.record --out /tmp/d   # elsewhere
     python -m robots.record corpus=large   # 152 sequences into data/demos_large/ (not shipped)
+    python -m robots.record corpus=wide    # 32 sequences into data/demos_wide/ (not shipped)
 
 The set is Arie et al. (2011) Sec 3.1's: the robot's own RK, RL, UK, UL at object offsets -2, 0,
 +2 cm, and the demonstrator's at views 0, +15, -15 deg (RL is recorded in self mode too, as the
 reference for judging imitation; training leaves it out). The `large` corpus, for training at
 scale (`loop.distributed`, docs/sweeps.md), is the same four actions at 17 offsets (-2..+2 cm in
-0.25 cm steps) and 21 views (-25..+25 deg in 2.5 deg steps): 152 sequences.
+0.25 cm steps) and 21 views (-25..+25 deg in 2.5 deg steps): 152 sequences. The `wide` corpus
+adds the offsets -3 and +3 cm to the shipped set (32 sequences), for acting beyond the taught
++-2 cm (docs/results.md, *Every seed*).
 
 Recording is deterministic: on one machine the files are the same byte for byte; across CPUs
 MuJoCo's floats may differ in the last bits (measured: ~1e-9 in P, ~1e-6 in the block pose),
@@ -37,6 +40,7 @@ CORPORA = {
     "shipped": ((-2.0, 0.0, 2.0), (0.0, 15.0, -15.0), DATA / "demos"),
     "large": (tuple(-2.0 + 0.25 * i for i in range(17)),
               tuple(-25.0 + 2.5 * i for i in range(21)), DATA / "demos_large"),
+    "wide": ((-3.0, -2.0, 0.0, 2.0, 3.0), (0.0, 15.0, -15.0), DATA / "demos_wide"),
 }
 OFFSETS_CM, VIEWS_DEG, DEFAULT_OUT = CORPORA["shipped"]
 
@@ -116,10 +120,10 @@ def record(out: Path | str | None = None,
 def main(argv: list[str] | None = None) -> int:
     ap = Parser(prog="python -m robots.record", description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=None,
-                    help="output folder (default: data/demos, or data/demos_large for large)")
+                    help="output folder (default: data/demos, data/demos_<corpus> for the others)")
     ap.add_argument("--corpus", choices=tuple(CORPORA), default="shipped",
-                    help="shipped: the 24 sequences of the paper's set; large: 152 (also "
-                         "written corpus=large)")
+                    help="shipped: the 24 sequences of the paper's set; large: 152; wide: 32, "
+                         "with offsets -3 and +3 cm (also written corpus=large)")
     ap.add_argument("--quiet", action="store_true")
     # `corpus=large`, as the Hydra commands write their keys
     argv = [f"--corpus={a.split('=', 1)[1]}" if a.startswith("corpus=") else a

@@ -208,11 +208,13 @@ class Teacher:
         self.home_hands = {a: self.ik.hand_pos(home, a) for a in ("right", "left")}
 
     def run(self, action: str, mode: str = "self", offset_cm: float = 0.0,
-            view_deg: float = 0.0) -> Episode:
+            view_deg: float = 0.0, seed: int | None = None) -> Episode:
+        """One action from home and back; `seed` seeds the env's sensor and actuator noise
+        for this run (default: the env's own seed)."""
         if action not in ACTIONS:
             raise ValueError(f"unknown action {action!r}; actions are {', '.join(ACTIONS)}")
         env = self.env
-        obs = env.reset(offset_cm=offset_cm, view_deg=view_deg, mode=mode)
+        obs = env.reset(offset_cm=offset_cm, view_deg=view_deg, mode=mode, seed=seed)
         ep = Episode(action, mode, float(offset_cm), float(view_deg))
         ep.add(env, obs, "H")
         for _ in range(HOLD_STEPS - 1):
