@@ -59,7 +59,7 @@ class MTRNNConfig:
     # Initial self-excitation of the IS units (bias -w/2 centres them): a latch-like start so
     # the intention survives the ~60 steps to where the actions branch. 0 disables.
     is_self_weight: float = 8.0
-    seed: int = 1                 # of seeds 0-7 the one planning RL and UL (README)
+    seed: int = 0                 # the weights' initialisation (seeds 0-7 measured: README)
 
     def validate(self) -> list[str]:
         problems = []

@@ -44,7 +44,11 @@ class OptimConfig:
     lr: float = 0.003
     betas: tuple[float, float] = (0.9, 0.999)
     clip: float = 10.0          # global gradient-norm clip; 0 disables
-    is_lr_scale: float = 1.0    # the IS table's learning rate is lr times this
+    # the IS table's learning rate is lr times this: slower than the weights, so the rows
+    # keep the corner layout's separation (at 1.0 UL's row drifts into UK's basin on some
+    # seeds; over seeds 0-7 the worst seed executes 41 of 45 against 31; docs/results.md,
+    # *Every seed*)
+    is_lr_scale: float = 0.1
     diverge_factor: float = 100.0
 
 

@@ -41,6 +41,7 @@ class TeacherConfig:
     right_m: float = 0.02      # R carries the block this far to the right
     min_y: float = -0.03       # ... but not beyond here: the left hand must still reach it for K
     lift_m: float = 0.05       # U lifts by this much
+    u_set_down_m: float = 0.0  # ... and sets it down this far to the right (-y) of where it was
     carry_lift_m: float = 0.02  # R and L carry the block this high above the bench
     left_y: float = 0.065      # L carries the block here (the outcome's left region is >= 0.05)
     squeeze_m: float = 0.01    # hands aim this far inside the block's faces (margin for imagery)
@@ -134,7 +135,7 @@ def robot_primitive(cfg: TeacherConfig, p: str, block: np.ndarray, right_home: n
         dest = b + [0.0, max(-cfg.right_m, cfg.min_y - b[1]), 0.0]
         return _grasp_carry(cfg, p, b, dest)
     if p == "U":
-        return _grasp_carry(cfg, p, b, b)
+        return _grasp_carry(cfg, p, b, b - [0.0, cfg.u_set_down_m, 0.0])
     if p == "L":
         return _grasp_carry(cfg, p, b, np.array([b[0], cfg.left_y, b[2]]))
     if p == "K":
