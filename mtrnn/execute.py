@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain
-from mtrnn.threads import cores, torch_threads
+from mtrnn.threads import fork_map, torch_threads
 from robots.env import OFFSET_CM, EnvConfig, Hoap3Env
 from robots.outcome import Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
@@ -205,16 +205,10 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
     workers or cores."""
     jobs = [(a, off, k) for a in actions for off in offsets for k in range(trials)]
     args = (brain, noise, seed, feedback, lead, decode)
-    n = min(len(jobs), workers or cores() or 1)
-    if n > 1 and "fork" in mp.get_all_start_methods():
-        with mp.get_context("fork").Pool(n, _worker_init, args) as pool:
-            labels = pool.map(_worker_run, jobs)
-    else:
-        try:
-            _worker_init(*args)
-            labels = [_worker_run(j) for j in jobs]
-        finally:
-            _WORKER.clear()
+    try:
+        labels = fork_map(_worker_run, jobs, workers, _worker_init, args)
+    finally:
+        _WORKER.clear()          # where the runs were made here
     table = {}
     for a in actions:
         got = [lab for (b, _, _), lab in zip(jobs, labels, strict=True) if b == a]

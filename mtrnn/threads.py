@@ -11,7 +11,9 @@ same numbers), so nothing wakes the other thread just before the lanes.
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import os
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 
@@ -25,6 +27,20 @@ _POOL: list[ThreadPoolExecutor] = []
 def cores() -> int:
     """The cores this process may run on."""
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+def fork_map(fn: Callable, jobs: Sequence, workers: int | None = None,
+             init: Callable | None = None, initargs: tuple = ()) -> list:
+    """[fn(job) for job in jobs], shared out over `workers` forked processes (default: one per
+    core), each first calling init(*initargs); in this process where one worker is asked for or
+    the platform cannot fork (then init runs here)."""
+    n = min(len(jobs), workers or cores() or 1)
+    if n > 1 and "fork" in mp.get_all_start_methods():
+        with mp.get_context("fork").Pool(n, init, initargs) as pool:
+            return pool.map(fn, jobs)
+    if init is not None:
+        init(*initargs)
+    return [fn(j) for j in jobs]
 
 
 @contextmanager

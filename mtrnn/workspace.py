@@ -16,13 +16,12 @@ A pipeline job (`experiment=pipeline`) is read at its final model, the imitated 
 
 from __future__ import annotations
 
-import multiprocessing as mp
 from pathlib import Path
 
 import numpy as np
 
 from mtrnn.execute import DECODE, FEEDBACK, LEAD, NOISE, success_table, trial_seed
-from mtrnn.threads import cores
+from mtrnn.threads import fork_map
 
 #: -3..+3 cm in 0.5 cm steps: the taught offsets (-2, 0, +2) and beyond.
 OFFSETS = tuple(float(x) for x in np.arange(-3.0, 3.01, 0.5))
@@ -45,13 +44,7 @@ def teacher_table(actions, offsets=OFFSETS, trials: int = 3, noise: float = NOIS
     executions' sensor and actuator noise and trial seeds (`mtrnn.execute.trial_seed`)."""
     jobs = [(a, off, trial_seed(seed, k, off), noise) for a in actions for off in offsets
             for k in range(trials)]
-    n = min(len(jobs), workers or cores() or 1)
-    if n > 1 and "fork" in mp.get_all_start_methods():
-        with mp.get_context("fork").Pool(n) as pool:
-            ok = pool.map(_teach, jobs)
-    else:
-        ok = [_teach(j) for j in jobs]
-    it = iter(ok)
+    it = iter(fork_map(_teach, jobs, workers))
     return {a: [sum(next(it) for _ in range(trials)) for _ in offsets] for a in actions}
 
 

@@ -1,2 +1,2 @@
-# Adam (the default; mtrnn.trainer.OptimConfig holds its lr, clip, is_lr_scale = 0.1).
+# Adam (the default; mtrnn.trainer.OptimConfig holds its lr, clip, is_lr_scale).
 name: adam
