@@ -121,11 +121,9 @@ def format_tables(teacher: dict[str, list[int]], models: dict[str, dict[str, lis
 
 def summary(teacher, models, offsets, trials) -> dict:
     n_all = trials * len(offsets)
-    return {"offsets_cm": list(offsets), "trials": trials,
-            "teacher": teacher, "models": models,
-            "share": {n: {a: sum(v) / n_all for a, v in t.items()} for n, t in models.items()},
-            "worst_share": {n: min(sum(v) / n_all for v in t.values())
-                            for n, t in models.items()}}
+    share = {n: {a: sum(v) / n_all for a, v in t.items()} for n, t in models.items()}
+    return {"offsets_cm": list(offsets), "trials": trials, "teacher": teacher, "models": models,
+            "share": share, "worst_share": {n: min(t.values()) for n, t in share.items()}}
 
 
 def main(argv: list[str] | None = None) -> None:
