@@ -19,7 +19,7 @@ import torch
 from mtrnn.brain import Brain
 from mtrnn.threads import fork_map, torch_threads
 from robots.env import OFFSET_CM, EnvConfig, Hoap3Env
-from robots.outcome import Outcome, judge
+from robots.outcome import ACTIONS, Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
 from runio.cli import Parser, between, count, finite, guarded, nonnegative, shares
 from tpm.som import SOM
@@ -195,16 +195,23 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
                   noise: float = NOISE, seed: int = 0,
                   feedback: tuple[float, float, float] = FEEDBACK,
                   lead: float = LEAD, workers: int | None = None, decode: str = DECODE,
+                  intentions: dict[str, tuple[torch.Tensor, int]] | None = None,
                   ) -> dict[str, dict]:
     """Execute each learned action at each offset, `trials` times with seeded sensor and
-    actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}.
+    actuator noise; returns {action: {"ok": n, "runs": n, "labels": [...]}}. `intentions`
+    ({action: (IS potentials, steps)}) acts an action out from another IS than the learned one,
+    e.g. a cell of the IS map, or one the brain has not learned (a run succeeds when its
+    outcome is that action).
 
     Every run resets the world with its own seed, so the runs are independent and are shared
     out over `workers` forked processes (default: one per available core; 1 runs them here),
     and `execute` runs on one torch thread: the table is the same whatever the number of
     workers or cores."""
     jobs = [(a, off, k) for a in actions for off in offsets for k in range(trials)]
-    args = (brain, noise, seed, feedback, lead, decode)
+    intentions = {a: intentions[a] if a in (intentions or {}) else (brain.is_of(a),
+                                                                     brain.lengths[a])
+                  for a in actions}
+    args = (brain, intentions, noise, seed, feedback, lead, decode)
     try:
         labels = fork_map(_worker_run, jobs, workers, _worker_init, args)
     finally:
@@ -219,18 +226,19 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
 _WORKER: dict = {}
 
 
-def _worker_init(brain, noise, seed, feedback, lead, decode) -> None:
+def _worker_init(brain, intentions, noise, seed, feedback, lead, decode) -> None:
     if mp.parent_process() is not None:
         torch.set_num_threads(1)         # one core per worker, no thread pool across the fork
-    _WORKER.update(brain=brain, seed=seed, feedback=feedback, lead=lead, decode=decode,
+    _WORKER.update(brain=brain, intentions=intentions, seed=seed, feedback=feedback, lead=lead,
+                   decode=decode,
                    env=Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed)))
 
 
 def _worker_run(job) -> str:
     a, off, k = job
     w = _WORKER
-    brain = w["brain"]
-    ex = execute(brain, brain.is_of(a), w["env"], off, steps=brain.lengths[a],
+    is_value, steps = w["intentions"][a]
+    ex = execute(w["brain"], is_value, w["env"], off, steps=steps,
                  seed=trial_seed(w["seed"], k, off),
                  feedback=w["feedback"], lead=w["lead"], decode=w["decode"])
     return ex.outcome.label
@@ -271,7 +279,19 @@ def main(argv: list[str] | None = None) -> None:
                     help="share of the real P,Vd,Vv in the input (default "
                          f"{','.join(f'{v:g}' for v in FEEDBACK)}; 1,1,1: only the real "
                          "sensors, the paper's; 0,0,0: imagery played on the arms)")
+    ap.add_argument("--region", nargs="+", metavar="ACTION", choices=ACTIONS,
+                    help="instead of the learned IS: act each ACTION out from the deepest cell "
+                         "of its region in the 21x21 IS map (mtrnn.ismap.deepest_cell), learned "
+                         "or not (e.g. RL before the imitation)")
+    ap.add_argument("--is", dest="is_act", nargs=2, type=between(0, 1), metavar=("A1", "A2"),
+                    help="instead of the learned IS: act out this IS (initial activations), "
+                         "judged as the action of --as")
+    ap.add_argument("--as", dest="as_action", choices=ACTIONS, help="the action --is must do")
     a = ap.parse_args(argv)
+    if (a.is_act is None) != (a.as_action is None):
+        ap.error("--is and --as go together")
+    if a.region and a.is_act:
+        ap.error("--region and --is exclude each other")
     guarded(ap.prog, lambda: _main(a, ap))
 
 
@@ -304,9 +324,43 @@ def _main(a, ap) -> None:
         n = a.trials * len(rows)
         print(f"{'all':28s} {tot['raw']:>3d} / {n} {tot['tpm']:>3d} / {n}")
         return
-    table = success_table(brain, a.actions or brain.actions, tuple(a.offsets), a.trials,
-                          a.noise, a.seed, fb, a.lead, decode=a.decode)
+    intentions = given_intentions(brain, a, ap)
+    table = success_table(brain, list(intentions) if intentions else a.actions or brain.actions,
+                          tuple(a.offsets), a.trials, a.noise, a.seed, fb, a.lead,
+                          decode=a.decode, intentions=intentions)
     print(format_table(table))
+
+
+def given_intentions(brain: Brain, a, ap) -> dict[str, tuple[torch.Tensor, int]] | None:
+    """The `--region` / `--is` intentions as `success_table` takes them, each as long as the
+    learned action, or as its demonstrations where it was not learned; None: the learned IS."""
+    if not (a.region or a.is_act):
+        return None
+    if a.region:
+        from mtrnn.ismap import deepest_cell, is_map
+        m = is_map(brain)
+        acts = {x: deepest_cell(m, x) for x in dict.fromkeys(a.region)}
+        empty = [x for x, v in acts.items() if v is None]
+        if empty:
+            ap.error(f"--region: no cell of the IS map of {a.checkpoint} generates "
+                     f"{', '.join(empty)} (shares: " + ", ".join(
+                         f"{k} {100 * v:.0f}%" for k, v in m["share"].items()) + ")")
+        for x, v in acts.items():
+            print(f"{x}: the deepest cell of its region ({100 * m['share'][x]:.0f}% of the "
+                  f"map) at IS activations ({v[0]:.3f}, {v[1]:.3f})")
+    else:
+        acts = {a.as_action: np.asarray(a.is_act, float)}
+    steps = {}
+    for x in acts:
+        if x in brain.lengths:
+            steps[x] = brain.lengths[x]
+        else:
+            from robots.demos import load_demos
+            n = [d.steps for d in load_demos(DEMOS) if d.action == x]
+            steps[x] = int(round(np.mean(n)))
+    eps = 1e-6      # an activation of exactly 0 or 1 has no potential
+    return {x: (torch.as_tensor(np.log((v.clip(eps, 1 - eps)) / (1 - v.clip(eps, 1 - eps))),
+                                dtype=brain.dtype), steps[x]) for x, v in acts.items()}
 
 
 def courses_figure(brain: Brain, actions: list[str], feedback: tuple[float, float, float],

@@ -34,6 +34,21 @@ def is_map(brain: Brain, n: int = 21) -> dict:
     return {"n": n, "labels": labels.tolist(), "share": share, "is_activation": trained}
 
 
+def deepest_cell(m: dict, label: str) -> np.ndarray | None:
+    """The IS activations (2,) of the cell of map `m` (`is_map`) labelled `label` that lies
+    farthest from every cell of another label (ties: the first in grid order): the most
+    typical intention of that region, e.g. of a composition the network was never taught.
+    None when no cell carries the label."""
+    labels = np.array(m["labels"])
+    mine, other = np.argwhere(labels == label), np.argwhere(labels != label)
+    if len(mine) == 0:
+        return None
+    if len(other) == 0:
+        return grid(m["n"])[mine[len(mine) // 2]]
+    depth = np.min(np.linalg.norm(mine[:, None, :] - other[None], axis=-1), axis=1)
+    return grid(m["n"])[mine[int(np.argmax(depth))]]
+
+
 def figure(m: dict, title: str = "initial-state map"):
     import matplotlib
     matplotlib.use("Agg")

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 
 from apps.train import DataConfig, EvalConfig, TrainApp, run
 from mtrnn.brain import Brain
@@ -74,6 +75,35 @@ def test_the_execution_table_does_not_depend_on_the_number_of_workers(brain):
     kw = dict(offsets=(-2, 0, 2), trials=1, noise=0.005)
     here = success_table(brain, ["RK", "UL"], workers=1, **kw)
     assert success_table(brain, ["RK", "UL"], workers=2, **kw) == here
+
+
+def test_the_untaught_composition_is_enacted_from_its_region_of_the_is_map(brain):
+    """RL was never taught, yet the first model's IS map has an RL region (Arie et al. 2011
+    Fig 12): acting out the deepest cell of that region (`mtrnn.ismap.deepest_cell`, as
+    `python -m mtrnn.execute --region RL` does) carries the block right, then left, in MuJoCo.
+    The regression model: 6 of 6 at -1 and 0 cm (seeded noise), 11 of 15 over -2..+2 cm."""
+    from mtrnn.execute import success_table
+    from mtrnn.ismap import deepest_cell, is_map
+
+    m = is_map(brain)
+    cell = deepest_cell(m, "RL")
+    assert cell is not None, m["share"]
+    z = torch.as_tensor(np.log(cell / (1 - cell)), dtype=brain.dtype)
+    steps = round(np.mean([d.steps for d in load_demos(ROOT / "data/demos", modes=("other",))
+                           if d.action == "RL"]))
+    t = success_table(brain, ["RL"], offsets=(-1, 0), trials=2, noise=0.005,
+                      intentions={"RL": (z, steps)})["RL"]
+    assert t["ok"] >= 3, t
+
+
+def test_deepest_cell_is_the_regions_interior():
+    from mtrnn.ismap import deepest_cell, grid
+
+    labels = np.full((5, 5), "UL")
+    labels[2:, 2:] = "RL"
+    m = {"n": 5, "labels": labels.tolist()}
+    assert np.allclose(deepest_cell(m, "RL"), grid(5)[[4, 4]])
+    assert deepest_cell(m, "UK") is None
 
 
 def test_the_novel_action_is_not_regenerated(brain, teaching):
