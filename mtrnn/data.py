@@ -18,6 +18,11 @@ from tpm.som import SOM
 MODALITIES = ("P", "Vd", "Vv")
 
 
+def action_steps(demos: list[Demo], action: str) -> int:
+    """How long an action runs: the mean length of its sequences in `demos`, rounded."""
+    return int(round(np.mean([d.steps for d in demos if d.action == action])))
+
+
 @dataclass
 class Batch:
     q: torch.Tensor        # (B, T, N) TPM codes, zero past each sequence's end

@@ -17,7 +17,11 @@ import numpy as np
 import torch
 
 from mtrnn.brain import Brain
+from mtrnn.data import action_steps
+from mtrnn.ismap import deepest_cell, is_map
+from mtrnn.planner import logit
 from mtrnn.threads import fork_map, torch_threads
+from robots.demos import load_demos
 from robots.env import OFFSET_CM, EnvConfig, Hoap3Env
 from robots.outcome import ACTIONS, Outcome, judge
 from robots.record import DEFAULT_OUT as DEMOS  # the shipped data/demos/
@@ -311,7 +315,6 @@ def _main(a, ap) -> None:
         print(f"wrote {a.figure}")
         return
     if a.replay:
-        from robots.demos import load_demos
         rows = replay_table(brain, load_demos(DEMOS, modes=("self",)), a.trials, a.noise,
                             a.seed, a.lead, a.decode)
         print(f"{'sequence':28s} {'raw':>7s} {'P map':>7s}")
@@ -337,7 +340,6 @@ def given_intentions(brain: Brain, a, ap) -> dict[str, tuple[torch.Tensor, int]]
     if not (a.region or a.is_act):
         return None
     if a.region:
-        from mtrnn.ismap import deepest_cell, is_map
         m = is_map(brain)
         acts = {x: deepest_cell(m, x) for x in dict.fromkeys(a.region)}
         empty = [x for x, v in acts.items() if v is None]
@@ -350,17 +352,16 @@ def given_intentions(brain: Brain, a, ap) -> dict[str, tuple[torch.Tensor, int]]
                   f"map) at IS activations ({v[0]:.3f}, {v[1]:.3f})")
     else:
         acts = {a.as_action: np.asarray(a.is_act, float)}
-    steps = {}
-    for x in acts:
+    demos = None
+    out = {}
+    for x, v in acts.items():
         if x in brain.lengths:
-            steps[x] = brain.lengths[x]
+            steps = brain.lengths[x]
         else:
-            from robots.demos import load_demos
-            n = [d.steps for d in load_demos(DEMOS) if d.action == x]
-            steps[x] = int(round(np.mean(n)))
-    eps = 1e-6      # an activation of exactly 0 or 1 has no potential
-    return {x: (torch.as_tensor(np.log((v.clip(eps, 1 - eps)) / (1 - v.clip(eps, 1 - eps))),
-                                dtype=brain.dtype), steps[x]) for x, v in acts.items()}
+            demos = demos or load_demos(DEMOS)
+            steps = action_steps(demos, x)
+        out[x] = (torch.as_tensor(logit(v), dtype=brain.dtype), steps)
+    return out
 
 
 def courses_figure(brain: Brain, actions: list[str], feedback: tuple[float, float, float],
@@ -368,7 +369,6 @@ def courses_figure(brain: Brain, actions: list[str], feedback: tuple[float, floa
     """`mtrnn.figures.execution_courses` for each action and offset, noise-free: the taught
     sequence (where one was recorded) and executions with `feedback` and with the real input."""
     from mtrnn.figures import execution_courses
-    from robots.demos import load_demos
 
     taught = {(d.action, d.offset_cm): d.block for d in load_demos(DEMOS, modes=("self",))}
     env = Hoap3Env()

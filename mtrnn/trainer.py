@@ -29,7 +29,7 @@ from mtrnn import backends, distributed
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError
 from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
-from mtrnn.data import MODALITIES, Batch, make_batch
+from mtrnn.data import MODALITIES, Batch, action_steps, make_batch
 from mtrnn.layout import action_distances, corner_layout
 from mtrnn.model import MTRNN, MTRNNConfig
 from mtrnn.optimizers import SGD, Adam, clip_grad_norm_
@@ -108,7 +108,7 @@ def build(demos: list[Demo], tpm_cfg: TPMConfig, model_cfg: MTRNNConfig, dtype=t
         with torch.no_grad():
             model.IS.copy_(corner_layout(action_distances(batch, len(actions)), model_cfg.n_is,
                                          model_cfg.is_init))
-    lengths = {a: int(round(np.mean([d.steps for d in demos if d.action == a]))) for a in actions}
+    lengths = {a: action_steps(demos, a) for a in actions}
     own = [d for d in demos if d.mode == "self"]
     x0 = torch.as_tensor(np.mean([batch.q[i, 0].numpy() for i, d in enumerate(demos)
                                   if d.mode == "self"], axis=0))
@@ -145,7 +145,7 @@ def extend(brain: Brain, demos: list[Demo]) -> Brain:
             taken.append(best)
     lengths = dict(brain.lengths)
     for a in new:
-        lengths[a] = int(round(np.mean([d.steps for d in demos if d.action == a])))
+        lengths[a] = action_steps(demos, a)
     return Brain(brain.maps, model, actions, brain.classifier, lengths, brain.x0)
 
 

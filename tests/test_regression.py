@@ -82,15 +82,16 @@ def test_the_untaught_composition_is_enacted_from_its_region_of_the_is_map(brain
     Fig 12): acting out the deepest cell of that region (`mtrnn.ismap.deepest_cell`, as
     `python -m mtrnn.execute --region RL` does) carries the block right, then left, in MuJoCo.
     The regression model: 6 of 6 at -1 and 0 cm (seeded noise), 11 of 15 over -2..+2 cm."""
+    from mtrnn.data import action_steps
     from mtrnn.execute import success_table
     from mtrnn.ismap import deepest_cell, is_map
+    from mtrnn.planner import logit
 
     m = is_map(brain)
     cell = deepest_cell(m, "RL")
     assert cell is not None, m["share"]
-    z = torch.as_tensor(np.log(cell / (1 - cell)), dtype=brain.dtype)
-    steps = round(np.mean([d.steps for d in load_demos(ROOT / "data/demos", modes=("other",))
-                           if d.action == "RL"]))
+    z = torch.as_tensor(logit(cell), dtype=brain.dtype)
+    steps = action_steps(load_demos(ROOT / "data/demos", modes=("other",)), "RL")
     t = success_table(brain, ["RL"], offsets=(-1, 0), trials=2, noise=0.005,
                       intentions={"RL": (z, steps)})["RL"]
     assert t["ok"] >= 3, t
