@@ -2,8 +2,11 @@
 #   python train.py optim=sgd loop.epochs=12000
 # lr 0.02 on our loss (Eq 6 per sequence): 0.0005 with the clip stays on the first plateau
 # (MSE 0.0010 after 12000 epochs); 0.05 leaves it sooner but its loss climbs again on two seeds
-# of four; 0.02 reaches the paper's MSE by epoch ~500 (docs/results.md, *The paper's plain
-# gradient descent*). No gradient clip and one rate for the weights and the IS, as in the paper.
+# of four; at 0.02 the paper's MSE is first reached at epoch 470-1900 on seeds 0-3, but the IS
+# map collapses into one or two basins (docs/results.md, *The paper's plain gradient descent
+# for 12000 epochs*). No gradient clip and one rate for the weights and the IS, as in the paper.
+# The imitation's lr is set apart (Adam's 0.0005): with this optimizer give it too, e.g.
+# `pipeline.imitate_lr=0.02`, or `optim.lr=0.02` after `experiment=imitate_rl`.
 name: sgd
 lr: 0.02
 clip: 0.0
