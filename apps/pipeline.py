@@ -22,8 +22,7 @@ class PipelineConfig:
     enabled: bool = False
     # the imitation stage (the values of conf/experiment/imitate_rl.yaml); empty: skipped
     imitate: list[str] = field(default_factory=lambda: ["RL"])
-    imitate_epochs: int = 750
-    imitate_lr: float = 0.0005
+    imitate_epochs: int = 750       # at the optimizer's `optim.continue_lr`
     goal: str = "left"          # conf/goal/<goal>.yaml; empty: no planning stage
 
     def validate(self) -> list[str]:
@@ -36,8 +35,6 @@ class PipelineConfig:
             p.append(f"pipeline.imitate has unknown actions {bad}; known: {', '.join(ACTIONS)}")
         if self.imitate_epochs < 1:
             p.append(f"pipeline.imitate_epochs must be >= 1, got {self.imitate_epochs}")
-        if not 0 < self.imitate_lr <= 10:
-            p.append(f"pipeline.imitate_lr must be in (0, 10], got {self.imitate_lr}")
         known = sorted(g.stem for g in GOALS.glob("*.yaml"))
         if self.goal and self.goal not in known:
             p.append(f"pipeline.goal: unknown goal {self.goal!r}; goals: {', '.join(known)}")
@@ -64,7 +61,7 @@ def continue_pipeline(cfg, run_dir: Path, first: dict, train, log=print) -> dict
                                     observe_only=sorted(set(cfg.data.observe_only) |
                                                         set(p.imitate))),
                        loop=replace(cfg.loop, epochs=p.imitate_epochs),
-                       optim=replace(cfg.optim, lr=p.imitate_lr),
+                       optim=replace(cfg.optim, lr=cfg.optim.continue_lr),
                        pipeline=replace(p, enabled=False))
         log(f"pipeline: imitating {', '.join(p.imitate)} from the demonstrator")
         second = train(icfg, run_dir / "imitated", log=log)

@@ -116,6 +116,8 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"optim.name must be adam or sgd, got {cfg.optim.name!r}")
     if not 0 < cfg.optim.lr <= 10:
         problems.append(f"optim.lr must be in (0, 10], got {cfg.optim.lr}")
+    if not 0 < cfg.optim.continue_lr <= 10:
+        problems.append(f"optim.continue_lr must be in (0, 10], got {cfg.optim.continue_lr}")
     if not all(0 <= b < 1 for b in cfg.optim.betas):
         problems.append(f"optim.betas must be in [0, 1), got {list(cfg.optim.betas)}")
     if cfg.optim.clip < 0:

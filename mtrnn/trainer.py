@@ -49,6 +49,11 @@ class OptimConfig:
     # seeds; over seeds 0-7 the worst seed executes 41 of 45 against 31; docs/results.md,
     # *Every seed*)
     is_lr_scale: float = 0.1
+    # the rate of a training continued from another run's model (the imitation:
+    # `experiment=imitate_rl` sets lr to it, as the pipeline's imitation stage does), per
+    # optimizer: Adam's fresh moments at its first-training lr shake the weights and lose the
+    # RL region the first model already has; plain gradient descent continues at its own lr
+    continue_lr: float = 0.0005
     diverge_factor: float = 100.0
 
 

@@ -122,7 +122,9 @@ def test_bad_values_fail_before_training(tmp_path):
                                          "is_layout must be random or corners"),
                                         ("loop.shards=0", "loop.shards must be >= 1"),
                                         ("loop.open_ratio_final=2",
-                                         "loop.open_ratio_final must be in [0, 1]")])
+                                         "loop.open_ratio_final must be in [0, 1]"),
+                                        ("optim.continue_lr=0",
+                                         "optim.continue_lr must be in (0, 10]")])
 def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
     r = subprocess.run([sys.executable, str(ROOT / "train.py"), arg,
                         f"hydra.run.dir={tmp_path}/run"], capture_output=True, text=True,
@@ -131,6 +133,29 @@ def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
     assert needle in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not (tmp_path / "run" / "checkpoint.json").exists()
+
+
+@pytest.mark.parametrize("overrides,lr", [
+    (["experiment=imitate_rl"], 0.0005),                        # Adam's gentle continuation
+    (["optim=sgd", "experiment=imitate_rl"], 0.02),             # plain GD at its own rate
+    (["experiment=imitate_rl", "optim=sgd"], 0.02),
+    (["experiment=imitate_rl", "optim.lr=0.001"], 0.001),       # still the user's to set
+    (["experiment=pipeline"], 0.003)])                          # the first training's
+def test_the_imitation_continues_at_the_optimizers_rate(overrides, lr):
+    """`experiment=imitate_rl` (and the pipeline's imitation stage, `apps.pipeline`) train at
+    `optim.continue_lr`, which each optimizer's config sets: with `optim=sgd` the imitation no
+    longer runs at Adam's rate."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.config_store import ConfigStore
+    from omegaconf import OmegaConf
+
+    from runio.overrides import CONF
+
+    ConfigStore.instance().store(name="train_schema", node=TrainApp)
+    with initialize_config_dir(config_dir=str(CONF), version_base=None):
+        app = OmegaConf.to_object(compose("train", overrides=overrides))
+    assert app.optim.lr == lr
+    assert app.optim.continue_lr == (0.02 if "optim=sgd" in overrides else 0.0005)
 
 
 def test_cli_run_writes_its_lines_to_train_log(tmp_path):

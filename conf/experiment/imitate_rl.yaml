@@ -10,7 +10,7 @@ data:
   observe_only: [RL]
 loop:
   epochs: 750
-# a gentle continuation: at the first training's lr the fresh Adam state shakes the weights
-# and the RL region the first model already had in its IS map is lost
+# the optimizer's continuation rate (conf/optim/*.yaml; Adam 0.0005, a gentle continuation);
+# `optim.lr=...` after the experiment still sets the imitation's rate itself
 optim:
-  lr: 0.0005
+  lr: ${optim.continue_lr}

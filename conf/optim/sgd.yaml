@@ -5,9 +5,9 @@
 # of four; at 0.02 the paper's MSE is first reached at epoch 470-1900 on seeds 0-3, but the IS
 # map collapses into one or two basins (docs/results.md, *The paper's plain gradient descent
 # for 12000 epochs*). No gradient clip and one rate for the weights and the IS, as in the paper.
-# The imitation's lr is set apart (Adam's 0.0005): with this optimizer give it too, e.g.
-# `pipeline.imitate_lr=0.02`, or `optim.lr=0.02` after `experiment=imitate_rl`.
+# The imitation (`experiment=imitate_rl`, the pipeline's imitation stage) continues at lr too.
 name: sgd
 lr: 0.02
 clip: 0.0
 is_lr_scale: 1.0
+continue_lr: 0.02
