@@ -19,7 +19,7 @@ from mtrnn import distributed
 from mtrnn.backends import backend_problems, device_problems, resolve
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError, json_path
-from mtrnn.data import MODALITIES, make_batch
+from mtrnn.data import MODALITIES, make_batch, with_input_noise
 from mtrnn.execute import (
     DECODE,
     FEEDBACK,
@@ -128,6 +128,11 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"optim.diverge_factor must be > 1, got {cfg.optim.diverge_factor}")
     if not 0 <= cfg.loop.open_ratio <= 1:
         problems.append(f"loop.open_ratio must be in [0, 1], got {cfg.loop.open_ratio}")
+    if not 0 <= cfg.loop.input_noise <= 0.5:
+        problems.append(f"loop.input_noise must be in [0, 0.5] (scaled units), got "
+                        f"{cfg.loop.input_noise}")
+    if cfg.loop.input_variants < 1:
+        problems.append(f"loop.input_variants must be >= 1, got {cfg.loop.input_variants}")
     if cfg.loop.open_ratio_final is not None and not 0 <= cfg.loop.open_ratio_final <= 1:
         problems.append(f"loop.open_ratio_final must be in [0, 1] or null, got "
                         f"{cfg.loop.open_ratio_final}")
@@ -269,8 +274,12 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         brain, batch = build(demos, cfg.tpm, cfg.model, dtype)
         log(f"TPMs trained in {time.perf_counter() - t_tpm:.1f} s; {len(demos)} sequences, "
             f"actions {brain.actions}")
+    if cfg.loop.input_noise > 0:
+        batch = with_input_noise(batch, demos, brain.maps, cfg.loop.input_noise,
+                                 cfg.loop.input_variants, cfg.model.seed)
     if ranks is not None:
-        distributed.broadcast_([*brain.model.parameters(), batch.q, batch.mask])
+        distributed.broadcast_([*brain.model.parameters(), batch.q, batch.mask,
+                                *([] if batch.inputs is None else [batch.inputs])])
         log(f"data-parallel over {ranks.world} ranks: {len(distributed.rows(len(demos), ranks))}"
             f" of {len(demos)} sequences on rank 0")
     from torch.utils.tensorboard import SummaryWriter

@@ -13,6 +13,8 @@ on one BLAS thread (`blas_one_thread`: two threads made these small products slo
 lanes stepped on separate threads at once (`mtrnn.threads.in_lanes`, cut by `lane_cuts`).
 
 The IO input is x(t) = r q(t) + (1 - r) y_o(t) with r = open_ratio (1: the paper's open loop).
+With input noise (`mtrnn.data.with_input_noise`) q(t) in the input is one of the batch's noisy
+variants, picked by the epoch, and the loss's targets stay the clean codes.
 """
 
 from __future__ import annotations
@@ -125,27 +127,34 @@ class Data:
     n_targets: float        # number of unmasked units x steps
     actions: np.ndarray
     mode: np.ndarray        # (B,) +1 self, -1 demonstrator
+    inputs: list[np.ndarray] | None = None   # noisy input variants, each (T, B, N); None: q
     # `run`'s state arrays, kept from epoch to epoch: fresh ones cost page faults every epoch,
     # which two lanes take in turn
     work: dict = field(default_factory=dict, repr=False)
 
 
 def data(q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor, mode: torch.Tensor,
-         ) -> Data:
+         inputs: torch.Tensor | None = None) -> Data:
+    """`Data` of a batch (B, T, N) and its optional noisy input variants (K, B, T, N)."""
     qT = np.ascontiguousarray(q.detach().numpy().transpose(1, 0, 2))
+    ins = None if inputs is None else [np.ascontiguousarray(v.detach().numpy().transpose(1, 0, 2))
+                                       for v in inputs]
     mT = np.ascontiguousarray(mask.detach().numpy().transpose(1, 0, 2))
     mq = mT * qT
     # step 0 is the given input, not a prediction: no loss term
     return Data(q=qT, mask=mT, mq=mq, kl_const=float((mq[1:] * np.log(qT[1:] + EPS)).sum()),
                 n_targets=float(mT.sum()), actions=actions.numpy(),
-                mode=mode.detach().numpy().astype(qT.dtype))
+                mode=mode.detach().numpy().astype(qT.dtype), inputs=ins)
 
 
-def run(w: Net, d: Data, open_ratio: float, lanes: int | None = None) -> Result:
+def run(w: Net, d: Data, open_ratio: float, lanes: int | None = None, epoch: int = 0,
+        ) -> Result:
     """Forward over the batch and the gradients of the KL loss (see the module docstring);
     the rows' time steps are stepped in `lanes` threads at once (default: torch's thread
-    count; rows are independent until the weight gradients)."""
+    count; rows are independent until the weight gradients). `epoch` picks the noisy input
+    variant, where the batch has them."""
     qT = d.q
+    q_in = qT if d.inputs is None else d.inputs[epoch % len(d.inputs)]
     T, B, N = qT.shape
     C, k = w.lam_c.shape[0], w.k
     u0 = w.u0(d)
@@ -157,8 +166,8 @@ def run(w: Net, d: Data, open_ratio: float, lanes: int | None = None) -> Result:
     r = s(open_ratio)
 
     def rows(b0: int, b1: int) -> tuple[float, float]:
-        ll = kernels.forward(qT, d.mq, u0, w.WkT_cc, w.WkT_in, w.WT_out, w.W_ooT, w.has_oo, w.lam_c,
-                             w.bk_c, w.b_o, s(w.lam_o), s(w.kap_o), w.starts, w.ends, r,
+        ll = kernels.forward(q_in, d.mq, u0, w.WkT_cc, w.WkT_in, w.WT_out, w.W_ooT, w.has_oo,
+                             w.lam_c, w.bk_c, w.b_o, s(w.lam_o), s(w.kap_o), w.starts, w.ends, r,
                              u_c, y_c, y_k, y_o, x, b0, b1)
         sq = kernels.backward(qT, d.mask, y_c, y_o, w.Wk_cc, w.W_out, w.Wk_in, w.W_oo, w.has_oo,
                               w.lam_c, s(w.lam_o), s(w.kap_o), w.starts, w.ends, r, g_c, g_o,

@@ -7,7 +7,7 @@ demonstrator sequences, which carry no proprioceptive target (Arie et al. 2011 S
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import torch
@@ -31,6 +31,9 @@ class Batch:
     mode: torch.Tensor     # (B,) +1 self, -1 demonstrator
     lengths: torch.Tensor  # (B,)
     names: list[str]
+    # (K, B, T, N) noisy codes the training input cycles through, epoch by epoch (the targets
+    # stay q); None: the input is q (`with_input_noise`)
+    inputs: torch.Tensor | None = None
 
 
 def encode(maps: dict[str, SOM], P, Vd, Vv) -> torch.Tensor:
@@ -47,6 +50,27 @@ def decode(maps: dict[str, SOM], y: torch.Tensor, sizes: tuple[int, ...]) -> dic
         out[k] = maps[k].decode(y[..., s:s + n])
         s += n
     return out
+
+
+def with_input_noise(batch: Batch, demos: list[Demo], maps: dict[str, SOM], sigma: float,
+                     variants: int, seed: int) -> Batch:
+    """`batch` with `variants` noisy copies of its codes as the training input: Gaussian noise
+    of std `sigma` on the P and Vd readings (scaled units, as the simulator's sensor noise,
+    `robots.env.EnvConfig.obs_noise`), clipped to [0, 1] as the encoders report, and encoded
+    again by the TPMs (Eq 1); Vv and the padding as in `batch`. The targets stay the clean
+    codes: the network learns to predict the taught course from readings as noisy as those it
+    acts on (docs/results.md, *Noise on the training input*). `demos` are the batch's, in its
+    order."""
+    if [d.file for d in demos] != batch.names:
+        raise ValueError("with_input_noise: the demos are not the batch's, in its order")
+    rng = np.random.default_rng(seed)
+    out = batch.q.unsqueeze(0).repeat(variants, 1, 1, 1)
+    for k in range(variants):
+        for i, d in enumerate(demos):
+            P = np.clip(d.P + rng.normal(0, sigma, d.P.shape), 0, 1)
+            Vd = np.clip(d.Vd + rng.normal(0, sigma, d.Vd.shape), 0, 1)
+            out[k, i, :d.steps] = encode(maps, P, Vd, d.Vv)
+    return replace(batch, inputs=out)
 
 
 def make_batch(demos: list[Demo], maps: dict[str, SOM], actions: list[str]) -> Batch:

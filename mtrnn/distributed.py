@@ -110,11 +110,12 @@ class AllReducedPass:
     def __init__(self, inner):
         self.inner = inner
 
-    def __call__(self, open_ratio: float) -> tuple[float, float, dict[str, torch.Tensor]]:
-        return normalise(self.sums(open_ratio))
+    def __call__(self, open_ratio: float, epoch: int = 0,
+                 ) -> tuple[float, float, dict[str, torch.Tensor]]:
+        return normalise(self.sums(open_ratio, epoch))
 
-    def sums(self, open_ratio: float) -> Result:
-        mine = self.inner.sums(open_ratio)
+    def sums(self, open_ratio: float, epoch: int = 0) -> Result:
+        mine = self.inner.sums(open_ratio, epoch)
         names = list(mine.grads)
         grads = [torch.as_tensor(mine.grads[n]) for n in names]
         flat = torch.cat([g.reshape(-1) for g in grads])

@@ -95,9 +95,10 @@ def _sigmoid_of(e_flat, y, y_k, bits):
 @njit(cache=True, nogil=True, fastmath=_FASTMATH, error_model="numpy")
 def forward(q, mq, u0, WkT_cc, WkT_in, WT_out, W_ooT, has_oo, lam_c, bk_c, b_o, lam_o, kap_o,
             starts, ends, r, u_c, y_c, y_k, y_o, x, b0, b1):
-    """Fill rows b0:b1 of u_c, y_c (T, B, C), y_k = y_c[..., :k], y_o and x (T, B, N) from q
-    (T, B, N) and the initial potentials u0 (B, C); return the sum over those rows and t >= 1
-    of mq log y_o (the model's part of Eq 6, as log-softmax: exact where y_o underflows).
+    """Fill rows b0:b1 of u_c, y_c (T, B, C), y_k = y_c[..., :k], y_o and x (T, B, N) from
+    the input codes q (T, B, N) and the initial potentials u0 (B, C); return the sum over those
+    rows and t >= 1 of mq log y_o (mq: the masked targets, which may differ from q; the
+    model's part of Eq 6, as log-softmax: exact where y_o underflows).
     Rows are independent, so row ranges can run on separate threads (`nogil`)."""
     T, N = q.shape[0], q.shape[2]
     B = b1 - b0

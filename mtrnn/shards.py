@@ -31,13 +31,15 @@ class ShardedBPTT:
     manager (or call `close`) so its worker processes end."""
 
     def __init__(self, model, q: torch.Tensor, mask: torch.Tensor, actions: torch.Tensor,
-                 mode: torch.Tensor, shards: int = 2, processes: int | None = None):
+                 mode: torch.Tensor, shards: int = 2, processes: int | None = None,
+                 inputs: torch.Tensor | None = None):
         if shards < 1:
             raise ValueError(f"shards must be >= 1, got {shards}")
         self.model = model
         B = q.shape[0]
         self.rows = [torch.as_tensor(i) for i in np.array_split(np.arange(B), min(shards, B))]
-        self.data = [bptt.data(q[i], mask[i], actions[i], mode[i]) for i in self.rows]
+        self.data = [bptt.data(q[i], mask[i], actions[i], mode[i],
+                               None if inputs is None else inputs[:, i]) for i in self.rows]
         n = len(self.rows)
         procs = min(n, processes or cores() or 1)
         if "fork" not in mp.get_all_start_methods():
@@ -64,19 +66,20 @@ class ShardedBPTT:
                 self.conns.append(parent)
 
     # -- in this process ---------------------------------------------------------------------
-    def __call__(self, open_ratio: float) -> tuple[float, float, dict[str, torch.Tensor]]:
+    def __call__(self, open_ratio: float, epoch: int = 0,
+                 ) -> tuple[float, float, dict[str, torch.Tensor]]:
         """One epoch: (loss per sequence, MSE, gradients by parameter name)."""
-        return normalise(self.sums(open_ratio))
+        return normalise(self.sums(open_ratio, epoch))
 
-    def sums(self, open_ratio: float) -> Result:
+    def sums(self, open_ratio: float, epoch: int = 0) -> Result:
         """One epoch's sums over the rows (what `mtrnn.distributed` adds across ranks)."""
         if self.workers:
             with torch.no_grad():
                 torch.cat([p.reshape(-1) for p in self.model.parameters()], out=self.params)
             for c in self.conns:
-                c.send(float(open_ratio))
+                c.send((float(open_ratio), int(epoch)))
         w = bptt.net(self.model)
-        results = {j: self._run(w, j, open_ratio) for j in self.mine}
+        results = {j: self._run(w, j, open_ratio, epoch) for j in self.mine}
         for c in self.conns:
             msg = c.recv()
             if msg != "ok":
@@ -86,8 +89,8 @@ class ShardedBPTT:
                 results[j] = self._unpack(j)
         return total([results[j] for j in range(len(self.rows))])
 
-    def _run(self, w: bptt.Net, j: int, open_ratio: float) -> Result:
-        return bptt.run(w, self.data[j], open_ratio)
+    def _run(self, w: bptt.Net, j: int, open_ratio: float, epoch: int) -> Result:
+        return bptt.run(w, self.data[j], open_ratio, epoch=epoch)
 
     def _unpack(self, j: int) -> Result:
         row = self.out[j].numpy()
@@ -125,16 +128,17 @@ class ShardedBPTT:
             views.append(self.params[s:s + size].view(shape))
             s += size
         while True:
-            open_ratio = conn.recv()
-            if open_ratio is None:
+            msg = conn.recv()
+            if msg is None:
                 return
+            open_ratio, epoch = msg
             try:
                 with torch.no_grad():
                     for p, v in zip(self.model.parameters(), views, strict=True):
                         p.copy_(v)
                 w = bptt.net(self.model)
                 for j in shards:
-                    r = self._run(w, j, open_ratio)
+                    r = self._run(w, j, open_ratio, epoch)
                     row = self.out[j].numpy()
                     row[:4] = (r.kl, r.sq_err, r.n_targets, r.rows)
                     row[4:] = np.concatenate([r.grads[n].reshape(-1) for n in self.names])

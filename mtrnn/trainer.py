@@ -65,6 +65,11 @@ class LoopConfig:
     # from open_ratio at the first epoch to this at the last, so training ends nearer closed
     # loop; None keeps open_ratio throughout
     open_ratio_final: float | None = None
+    # std of Gaussian sensor noise on the P and Vd readings of the training input (scaled
+    # units; the targets stay clean; `mtrnn.data.with_input_noise`), drawn into this many
+    # variants of the batch that the epochs cycle through. 0: the clean input
+    input_noise: float = 0.0
+    input_variants: int = 16
     # the paper's figure; the first epoch whose training MSE (with the open_ratio feedback)
     # reaches it is reported. summary.json's `mse` is the paper's open-loop MSE after training.
     target_mse: float = 0.000733
@@ -240,6 +245,7 @@ def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_l
         restore_optimizer(opt, names, opt_tensors)
     dt = brain.dtype
     q, mask, mode = batch.q.to(dt), batch.mask.to(dt), batch.mode.to(dt)
+    inputs = None if batch.inputs is None else batch.inputs.to(dt)
     h = history or {"loss": [], "mse": [], "epoch_at_target": None, "wall_s": 0.0}
     first_loss = h["loss"][0] if h["loss"] else None
     t0 = time.perf_counter() - h["wall_s"]
@@ -256,12 +262,14 @@ def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_l
     if loop.distributed:
         mine = distributed.rows(q.shape[0], distributed.launched())
         training_pass = distributed.AllReducedPass(run.training_pass(
-            model, q[mine], mask[mine], batch.actions[mine], mode[mine], loop.shards))
+            model, q[mine], mask[mine], batch.actions[mine], mode[mine], loop.shards,
+            inputs=None if inputs is None else inputs[:, mine]))
     else:
-        training_pass = run.training_pass(model, q, mask, batch.actions, mode, loop.shards)
+        training_pass = run.training_pass(model, q, mask, batch.actions, mode, loop.shards,
+                                          inputs=inputs)
     with training_pass as bptt:
         for epoch in bar:
-            loss, mse, grads = bptt(open_ratio_at(loop, epoch))
+            loss, mse, grads = bptt(open_ratio_at(loop, epoch), epoch)
             if first_loss is None:
                 first_loss = loss
             check(epoch, loss)
@@ -295,7 +303,8 @@ def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_l
             if (epoch + 1) % loop.checkpoint_every == 0 or epoch == loop.epochs - 1:
                 pending = epoch
         if pending is not None:
-            check(pending + 1, bptt(open_ratio_at(loop, pending + 1))[0])  # the last step's
+            last = pending + 1          # the last step's loss
+            check(last, bptt(open_ratio_at(loop, last), last)[0])
             if on_checkpoint:
                 on_checkpoint(pending, opt, h)
     return h

@@ -57,6 +57,27 @@ def test_training_pass_is_the_same_on_both_backends(extra, tau_io, ratio):
         torch.testing.assert_close(ga[n], gb[n], rtol=1e-7, atol=1e-10, msg=n)
 
 
+@pytest.mark.parametrize("shards", [1, 2])
+def test_noisy_inputs_are_the_input_and_the_clean_codes_the_target_on_both_backends(shards):
+    """With input variants (`mtrnn.data.with_input_noise`) the epoch picks the input and the
+    loss is still against the clean q, on both backends (and in two shards)."""
+    m = small([], 2.0)
+    q, mask, actions, mode = batch(m)
+    noisy = torch.stack([batch(m, seed=s)[0] for s in (1, 2, 3)])
+    args = (m, q, mask, actions, mode)
+    with numba_backend.training_pass(*args, shards=shards, inputs=noisy) as a, \
+            torch_backend.training_pass(*args, inputs=noisy) as b, \
+            torch_backend.training_pass(m, noisy[1], mask, actions, mode) as clean_in:
+        for epoch in (0, 4):          # variant 0, then 4 % 3 = 1
+            (la, ma, ga), (lb, mb, gb) = a(0.7, epoch), b(0.7, epoch)
+            assert la == pytest.approx(lb, rel=1e-10) and ma == pytest.approx(mb, rel=1e-10)
+            for n in ga:
+                torch.testing.assert_close(ga[n], gb[n], rtol=1e-7, atol=1e-10, msg=n)
+        # variant 1 as the input but q as the target: not the loss of training on variant 1
+        assert lb != pytest.approx(clean_in(0.7)[0], rel=1e-5)
+        assert b(0.7, 0)[0] != pytest.approx(lb, rel=1e-5)     # the epochs' inputs differ
+
+
 def test_training_pass_is_the_same_on_both_backends_in_float32():
     m = small([], 2.0, torch.float32)
     with torch.no_grad():

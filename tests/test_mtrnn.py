@@ -230,3 +230,52 @@ def test_blas_one_thread_holds_numbas_blas_too():
                        cwd=ROOT, timeout=120)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "1"
+
+
+def test_input_noise_perturbs_the_p_and_vd_codes_of_the_input_only():
+    """`loop.input_noise` (`mtrnn.data.with_input_noise`): each variant re-encodes noisy P and
+    Vd readings, so those codes differ from the batch's and from each other while Vv's, the
+    padding and the targets stay as they were; the same seed gives the same variants."""
+    from mtrnn.brain import TPMConfig
+    from mtrnn.data import MODALITIES, make_batch, with_input_noise
+    from mtrnn.trainer import fit_tpms
+    from robots.demos import load_demos
+
+    demos = load_demos(ROOT / "data" / "demos", actions=("RK", "UL"))[:3]
+    maps = fit_tpms(demos, TPMConfig())
+    b = make_batch(demos, maps, ["RK", "UL"])
+    noisy = with_input_noise(b, demos, maps, 0.005, 4, seed=0)
+    assert noisy.q is b.q and noisy.inputs.shape == (4, *b.q.shape)
+    nP, nVd = (maps[k].size for k in MODALITIES[:2])
+    i, d = 0, demos[0]
+    real = slice(0, d.steps)
+    P, Vd, Vv = (slice(0, nP), slice(nP, nP + nVd), slice(nP + nVd, None))
+    x = noisy.inputs[:, i, real]
+    for part in (P, Vd):
+        assert (x[..., part] - b.q[i, real, part]).abs().max() > 1e-3
+        assert (x[0, :, part] - x[1, :, part]).abs().max() > 1e-3
+    torch.testing.assert_close(x[..., Vv], b.q[i, real, Vv].expand_as(x[..., Vv]),
+                               rtol=0, atol=0)
+    assert bool((noisy.inputs[:, i, d.steps:] == 0).all()) or d.steps == b.q.shape[1]
+    torch.testing.assert_close(with_input_noise(b, demos, maps, 0.005, 4, seed=0).inputs,
+                               noisy.inputs, rtol=0, atol=0)
+    with pytest.raises(ValueError, match="not the batch's"):
+        with_input_noise(b, demos[::-1], maps, 0.005, 4, seed=0)
+
+
+def test_the_training_loop_cycles_the_input_variants_epoch_by_epoch():
+    from dataclasses import replace
+
+    from mtrnn.trainer import train_loop
+
+    def losses(variants):
+        m = small()
+        b = _batch(m)
+        return train_loop(_fake_brain(m), replace(b, inputs=torch.stack(variants)),
+                          OptimConfig(lr=0.01), LoopConfig(epochs=4, open_ratio=0.7))["loss"]
+
+    m = small()
+    a, c = codes(m, 3, 12, seed=7), codes(m, 3, 12, seed=8)
+    same, cycled = losses([a, a]), losses([a, c])
+    assert cycled[0] == same[0] and cycled[1] != same[1]      # epoch 1 takes the second
+    assert losses([a, c]) == cycled

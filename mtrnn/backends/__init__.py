@@ -11,9 +11,11 @@ recognition descend (Sec 2.2.5), with two backends.
 ``auto`` picks the fastest for the device: numba on CPU, torch elsewhere (measured in
 `bench/bench_mtrnn.py`). A backend is a module-level object with
 
-    training_pass(model, q, mask, actions, mode, shards=1) -> TrainingPass
-        a context manager; calling it with an open ratio r runs one epoch's pass and returns
-        (loss per sequence, MSE per unmasked unit and step, {parameter name: gradient});
+    training_pass(model, q, mask, actions, mode, shards=1, inputs=None) -> TrainingPass
+        a context manager; calling it with an open ratio r (and the epoch, which picks one of
+        the noisy input variants `inputs` (K, B, T, N) where given; the targets stay q) runs
+        one epoch's pass and returns (loss per sequence, MSE per unmasked unit and step,
+        {parameter name: gradient});
     is_grad(model, is_values, mode, x0, steps, loss_fn) -> (loss, dE/dIS, history)
         closed-loop imagery from IS rows and the gradient of loss_fn's loss on it with
         respect to those rows only; loss_fn(y_o (T, B, N)) -> (loss (B,), dE/dy_o).

@@ -17,9 +17,9 @@ from mtrnn.shards import ShardedBPTT
 name = "numba"
 
 
-def training_pass(model, q, mask, actions, mode, shards: int = 1) -> ShardedBPTT:
+def training_pass(model, q, mask, actions, mode, shards: int = 1, inputs=None) -> ShardedBPTT:
     """`mtrnn.shards.ShardedBPTT` over the batch (see `mtrnn.backends`)."""
-    return ShardedBPTT(model, q, mask, actions, mode, shards)
+    return ShardedBPTT(model, q, mask, actions, mode, shards, inputs=inputs)
 
 
 @torch.no_grad()

@@ -43,25 +43,29 @@ class TrainingPass:
     """The batch on the model's device and dtype; each call is one epoch's forward and
     backward: (loss per sequence, MSE per unmasked unit and step, gradients by name)."""
 
-    def __init__(self, model, q, mask, actions, mode, shards: int = 1):
+    def __init__(self, model, q, mask, actions, mode, shards: int = 1, inputs=None):
         if shards != 1:
             raise ValueError(f"the torch backend runs the batch whole (shards 1), got {shards}")
         p = next(model.parameters())
         self.model = model
         self.q, self.mask = q.to(p), mask.to(p)
+        self.inputs = None if inputs is None else inputs.to(p)
         self.mode = mode.to(p)
         self.actions = actions.to(p.device)
         self.n_targets = float(self.mask[:, 1:].sum())
 
-    def __call__(self, open_ratio: float = 1.0) -> tuple[float, float, dict[str, torch.Tensor]]:
-        return normalise(self.sums(open_ratio))
+    def __call__(self, open_ratio: float = 1.0, epoch: int = 0,
+                 ) -> tuple[float, float, dict[str, torch.Tensor]]:
+        return normalise(self.sums(open_ratio, epoch))
 
-    def sums(self, open_ratio: float = 1.0) -> Result:
+    def sums(self, open_ratio: float = 1.0, epoch: int = 0) -> Result:
         """One epoch's sums over the rows: KL loss, squared error, and the loss's gradients
-        (what `mtrnn.distributed` adds across ranks)."""
+        (what `mtrnn.distributed` adds across ranks). The input is the clean codes, or with
+        noisy variants the one `epoch` picks; the targets are the clean codes."""
         named = list(self.model.named_parameters())
+        q_in = self.q if self.inputs is None else self.inputs[epoch % len(self.inputs)]
         with torch.enable_grad():
-            y = rollout(self.model, self.q, self.actions, self.mode, open_ratio)
+            y = rollout(self.model, q_in, self.actions, self.mode, open_ratio)
             loss = kl_loss(self.q, self.mask, y)
             grads = torch.autograd.grad(loss, [p for _, p in named], allow_unused=True)
         with torch.no_grad():
@@ -81,8 +85,8 @@ class TrainingPass:
         self.close()
 
 
-def training_pass(model, q, mask, actions, mode, shards: int = 1) -> TrainingPass:
-    return TrainingPass(model, q, mask, actions, mode, shards)
+def training_pass(model, q, mask, actions, mode, shards: int = 1, inputs=None) -> TrainingPass:
+    return TrainingPass(model, q, mask, actions, mode, shards, inputs)
 
 
 def is_grad(model, is_values: torch.Tensor, mode: torch.Tensor, x0: torch.Tensor, steps: int,
