@@ -19,7 +19,7 @@ from mtrnn import distributed
 from mtrnn.backends import backend_problems, device_problems, resolve
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError, json_path
-from mtrnn.data import MODALITIES, make_batch, with_input_noise
+from mtrnn.data import MODALITIES, NOISY, make_batch, with_input_noise
 from mtrnn.execute import (
     DECODE,
     FEEDBACK,
@@ -131,6 +131,10 @@ def validate(cfg: TrainApp) -> list[str]:
     if not 0 <= cfg.loop.input_noise <= 0.5:
         problems.append(f"loop.input_noise must be in [0, 0.5] (scaled units), got "
                         f"{cfg.loop.input_noise}")
+    bad = sorted(set(cfg.loop.input_noise_on) - set(NOISY))
+    if bad:
+        problems.append(f"loop.input_noise_on has {bad}; the noisy readings are "
+                        f"{', '.join(NOISY)}")
     if cfg.loop.input_variants < 1:
         problems.append(f"loop.input_variants must be >= 1, got {cfg.loop.input_variants}")
     if cfg.loop.open_ratio_final is not None and not 0 <= cfg.loop.open_ratio_final <= 1:
@@ -276,7 +280,8 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
             f"actions {brain.actions}")
     if cfg.loop.input_noise > 0:
         batch = with_input_noise(batch, demos, brain.maps, cfg.loop.input_noise,
-                                 cfg.loop.input_variants, cfg.model.seed)
+                                 cfg.loop.input_variants, cfg.model.seed,
+                                 tuple(cfg.loop.input_noise_on))
     if ranks is not None:
         distributed.broadcast_([*brain.model.parameters(), batch.q, batch.mask,
                                 *([] if batch.inputs is None else [batch.inputs])])

@@ -52,23 +52,32 @@ def decode(maps: dict[str, SOM], y: torch.Tensor, sizes: tuple[int, ...]) -> dic
     return out
 
 
+#: The readings `with_input_noise` can perturb: the simulator's noisy sensors.
+NOISY = ("P", "Vd")
+
+
 def with_input_noise(batch: Batch, demos: list[Demo], maps: dict[str, SOM], sigma: float,
-                     variants: int, seed: int) -> Batch:
+                     variants: int, seed: int, on: tuple[str, ...] = NOISY) -> Batch:
     """`batch` with `variants` noisy copies of its codes as the training input: Gaussian noise
-    of std `sigma` on the P and Vd readings (scaled units, as the simulator's sensor noise,
-    `robots.env.EnvConfig.obs_noise`), clipped to [0, 1] as the encoders report, and encoded
-    again by the TPMs (Eq 1); Vv and the padding as in `batch`. The targets stay the clean
-    codes: the network learns to predict the taught course from readings as noisy as those it
-    acts on (docs/results.md, *Noise on the training input*). `demos` are the batch's, in its
-    order."""
+    of std `sigma` on the readings named in `on` (P and Vd: scaled units, as the simulator's
+    sensor noise, `robots.env.EnvConfig.obs_noise`), clipped to [0, 1] as the encoders report,
+    and encoded again by the TPMs (Eq 1); Vv and the padding as in `batch`. The targets stay
+    the clean codes: the network learns to predict the taught course from readings as noisy as
+    those it acts on (docs/results.md, *Noise on the training input*). `demos` are the batch's,
+    in its order."""
     if [d.file for d in demos] != batch.names:
         raise ValueError("with_input_noise: the demos are not the batch's, in its order")
+    bad = sorted(set(on) - set(NOISY))
+    if bad:
+        raise ValueError(f"with_input_noise: no noise on {bad}; the noisy readings are {NOISY}")
     rng = np.random.default_rng(seed)
     out = batch.q.unsqueeze(0).repeat(variants, 1, 1, 1)
     for k in range(variants):
         for i, d in enumerate(demos):
-            P = np.clip(d.P + rng.normal(0, sigma, d.P.shape), 0, 1)
-            Vd = np.clip(d.Vd + rng.normal(0, sigma, d.Vd.shape), 0, 1)
+            # both readings draw, so a variant's P noise does not depend on `on`
+            noise = {m: rng.normal(0, sigma, x.shape) for m, x in (("P", d.P), ("Vd", d.Vd))}
+            P, Vd = (np.clip(x + noise[m], 0, 1) if m in on else x
+                     for m, x in (("P", d.P), ("Vd", d.Vd)))
             out[k, i, :d.steps] = encode(maps, P, Vd, d.Vv)
     return replace(batch, inputs=out)
 

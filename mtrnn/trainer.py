@@ -19,7 +19,7 @@ import math
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import torch
@@ -70,6 +70,7 @@ class LoopConfig:
     # variants of the batch that the epochs cycle through. 0: the clean input
     input_noise: float = 0.0
     input_variants: int = 16
+    input_noise_on: list[str] = field(default_factory=lambda: ["P", "Vd"])
     # the paper's figure; the first epoch whose training MSE (with the open_ratio feedback)
     # reaches it is reported. summary.json's `mse` is the paper's open-loop MSE after training.
     target_mse: float = 0.000733

@@ -235,7 +235,8 @@ def test_blas_one_thread_holds_numbas_blas_too():
 def test_input_noise_perturbs_the_p_and_vd_codes_of_the_input_only():
     """`loop.input_noise` (`mtrnn.data.with_input_noise`): each variant re-encodes noisy P and
     Vd readings, so those codes differ from the batch's and from each other while Vv's, the
-    padding and the targets stay as they were; the same seed gives the same variants."""
+    padding and the targets stay as they were; the same seed gives the same variants, and
+    noise on P alone leaves the Vd codes clean and P's as with both."""
     from mtrnn.brain import TPMConfig
     from mtrnn.data import MODALITIES, make_batch, with_input_noise
     from mtrnn.trainer import fit_tpms
@@ -261,6 +262,12 @@ def test_input_noise_perturbs_the_p_and_vd_codes_of_the_input_only():
                                noisy.inputs, rtol=0, atol=0)
     with pytest.raises(ValueError, match="not the batch's"):
         with_input_noise(b, demos[::-1], maps, 0.005, 4, seed=0)
+    only_p = with_input_noise(b, demos, maps, 0.005, 4, seed=0, on=("P",)).inputs
+    torch.testing.assert_close(only_p[..., P], noisy.inputs[..., P], rtol=0, atol=0)
+    torch.testing.assert_close(only_p[..., Vd], b.q[..., Vd].expand_as(only_p[..., Vd]),
+                               rtol=0, atol=0)
+    with pytest.raises(ValueError, match=r"no noise on \['Vv'\]"):
+        with_input_noise(b, demos, maps, 0.005, 4, seed=0, on=("Vv",))
 
 
 def test_the_training_loop_cycles_the_input_variants_epoch_by_epoch():

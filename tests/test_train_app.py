@@ -124,7 +124,9 @@ def test_bad_values_fail_before_training(tmp_path):
                                         ("loop.open_ratio_final=2",
                                          "loop.open_ratio_final must be in [0, 1]"),
                                         ("optim.continue_lr=0",
-                                         "optim.continue_lr must be in (0, 10]")])
+                                         "optim.continue_lr must be in (0, 10]"),
+                                        ("loop.input_noise_on=[P,Vv]",
+                                         "loop.input_noise_on has ['Vv']")])
 def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
     r = subprocess.run([sys.executable, str(ROOT / "train.py"), arg,
                         f"hydra.run.dir={tmp_path}/run"], capture_output=True, text=True,
