@@ -120,10 +120,10 @@ def test_a_failing_shard_worker_is_one_clear_error():
     from mtrnn.shards import ShardedBPTT
 
     class Faulty(ShardedBPTT):            # fault injection: the forked worker's shard raises
-        def _run(self, w, j, open_ratio):
+        def _run(self, w, j, open_ratio, epoch):
             if j == 1:
                 raise FloatingPointError("shard 1 went wrong")
-            return super()._run(w, j, open_ratio)
+            return super()._run(w, j, open_ratio, epoch)
 
     m = small()
     q = codes(m, 4, 6)
