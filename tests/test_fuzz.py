@@ -235,6 +235,7 @@ def ckpt_copy(tmp_path_factory):
     return d / "run"
 
 
+@pytest.mark.slow
 def test_fuzz_checkpoint_json(ckpt_copy):
     meta = json.loads((ckpt_copy / "checkpoint.json").read_text())
     before = snapshot(ckpt_copy)

@@ -233,6 +233,7 @@ def test_same_seed_same_timeline():
     assert np.isfinite([d["t"] for d in a["decisions"]]).all()
 
 
+@pytest.mark.slow
 def test_decisions_survive_field_noise():
     # seeded white noise (std 0.05) on every field: the same decisions in every scenario
     noisy = load(ARCHITECTURE)

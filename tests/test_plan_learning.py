@@ -81,6 +81,7 @@ def test_after_learning_the_newest_part_preshapes_what_can_come_next(exp5_learne
     assert best == "nut_R" and u.max() < 0
 
 
+@pytest.mark.slow
 def test_every_scenario_reproduces_with_the_learned_plan_swapped_in(exp5_learned, tmp_path):
     _, arch = exp5_learned
     save(learn_plan.readout(arch), tmp_path / "plan.yaml")

@@ -45,6 +45,7 @@ def test_goal_loss_gradient_matches_autograd(brain, softmin):
     torch.testing.assert_close(grad, y.grad, rtol=1e-6, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_iis_map_mostly_converges_to_the_ways_to_left(brain):
     # Issue 4 asks >= 80 % of the 11 x 11 starts to reach the goal by RL or UL (Fig 17) on the
     # model after imitation (the shipped main job: 93 %; README). This is the regression
@@ -60,6 +61,7 @@ def test_iis_map_mostly_converges_to_the_ways_to_left(brain):
     assert ok >= 65, ok
 
 
+@pytest.mark.slow
 def test_knocked_over_goal_is_reached_by_the_knocking_actions(brain):
     g = GoalConfig(name="knocked_right", block_x=0.12, block_y=-0.05, yaw_deg=0, lying=True,
                    success={"second": "K"})
@@ -70,6 +72,7 @@ def test_knocked_over_goal_is_reached_by_the_knocking_actions(brain):
     assert all(p["distance"] <= 0.003 for p in res["plans"])
 
 
+@pytest.mark.slow
 def test_unreachable_goal_is_not_reported_reached(brain):
     goal = goal_of(goal_observation(GoalConfig(name="held_up", block_x=0.12, block_y=0.017,
                                                yaw_deg=0, block_lift=0.1, hold=True)), brain)
@@ -99,6 +102,7 @@ def test_left_goal_is_reached_by_ul_and_executed(brain, softmin):
     assert reached(g, ex.outcome, ex.block), ex.outcome
 
 
+@pytest.mark.slow
 def test_the_search_finds_the_same_plans_on_both_backends(brain):
     """plan.py's search with the IS gradients of the torch backend (autograd, any device)
     and of the numba one (hand-written, CPU): the same label and, to float32 precision, the

@@ -47,6 +47,7 @@ def test_imagery_regenerates_the_teaching_sequence(brain, teaching, action):
     assert brain.classifier(img) == action
 
 
+@pytest.mark.slow
 def test_trained_actions_are_enacted_in_the_simulator(brain):
     """Acting in MuJoCo from each learned IS (offsets -2..+2 cm, seeded sensor and actuator
     noise, noise seeds 0, 1, 2): the shipped execution (mostly predicted input,
@@ -116,6 +117,7 @@ def test_the_novel_action_is_not_regenerated(brain, teaching):
     assert "RL" not in labels
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", ["numba", "torch"])
 def test_training_from_scratch_reaches_the_stated_mse(tmp_path, backend):
     """300 epochs of the shipped defaults already reach the paper's MSE 0.000733 (the shipped
