@@ -74,10 +74,10 @@ def with_input_noise(batch: Batch, demos: list[Demo], maps: dict[str, SOM], sigm
     out = batch.q.unsqueeze(0).repeat(variants, 1, 1, 1)
     for k in range(variants):
         for i, d in enumerate(demos):
+            clean = {"P": d.P, "Vd": d.Vd}
             # both readings draw, so a variant's P noise does not depend on `on`
-            noise = {m: rng.normal(0, sigma, x.shape) for m, x in (("P", d.P), ("Vd", d.Vd))}
-            P, Vd = (np.clip(x + noise[m], 0, 1) if m in on else x
-                     for m, x in (("P", d.P), ("Vd", d.Vd)))
+            noisy = {m: x + rng.normal(0, sigma, x.shape) for m, x in clean.items()}
+            P, Vd = (np.clip(noisy[m], 0, 1) if m in on else clean[m] for m in NOISY)
             out[k, i, :d.steps] = encode(maps, P, Vd, d.Vv)
     return replace(batch, inputs=out)
 

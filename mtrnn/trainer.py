@@ -29,7 +29,7 @@ from mtrnn import backends, distributed
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError
 from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
-from mtrnn.data import MODALITIES, Batch, action_steps, make_batch
+from mtrnn.data import MODALITIES, NOISY, Batch, action_steps, make_batch
 from mtrnn.layout import action_distances, corner_layout
 from mtrnn.model import MTRNN, MTRNNConfig
 from mtrnn.optimizers import SGD, Adam, clip_grad_norm_
@@ -70,7 +70,7 @@ class LoopConfig:
     # variants of the batch that the epochs cycle through. 0: the clean input
     input_noise: float = 0.0
     input_variants: int = 16
-    input_noise_on: list[str] = field(default_factory=lambda: ["P", "Vd"])
+    input_noise_on: list[str] = field(default_factory=lambda: list(NOISY))
     # the paper's figure; the first epoch whose training MSE (with the open_ratio feedback)
     # reaches it is reported. summary.json's `mse` is the paper's open-loop MSE after training.
     target_mse: float = 0.000733
