@@ -23,6 +23,8 @@ class PipelineConfig:
     # the imitation stage (the values of conf/experiment/imitate_rl.yaml); empty: skipped
     imitate: list[str] = field(default_factory=lambda: ["RL"])
     imitate_epochs: int = 750       # at the optimizer's `optim.continue_lr`
+    # folders of sequences the imitation adds to the first training's (`data.extra`)
+    imitate_extra: list[str] = field(default_factory=lambda: ["demos_setdown"])
     goal: str = "left"          # conf/goal/<goal>.yaml; empty: no planning stage
 
     def validate(self) -> list[str]:
@@ -59,7 +61,9 @@ def continue_pipeline(cfg, run_dir: Path, first: dict, train, log=print) -> dict
                        data=replace(cfg.data, actions=sorted(set(cfg.data.actions) |
                                                              set(p.imitate)),
                                     observe_only=sorted(set(cfg.data.observe_only) |
-                                                        set(p.imitate))),
+                                                        set(p.imitate)),
+                                    extra=list(dict.fromkeys([*cfg.data.extra,
+                                                              *p.imitate_extra]))),
                        loop=replace(cfg.loop, epochs=p.imitate_epochs),
                        optim=replace(cfg.optim, lr=cfg.optim.continue_lr),
                        pipeline=replace(p, enabled=False))

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -59,6 +59,15 @@ class DataConfig:
     modes: list[str] = field(default_factory=lambda: ["self", "other"])
     # actions learned only by watching: their self-mode sequences are left out of training
     observe_only: list[str] = field(default_factory=list)
+    # more folders of sequences, added to root's with the same selection; a relative path is
+    # taken from root's parent, so `demos_setdown` is data/demos_setdown beside data/demos (the
+    # imitation adds the robot's UL with a displaced U: conf/experiment/imitate_rl.yaml)
+    extra: list[str] = field(default_factory=list)
+
+    def roots(self) -> list[Path]:
+        """`root`, then the `extra` folders."""
+        base = Path(self.root).parent
+        return [Path(self.root), *(base / e for e in self.extra)]
 
 
 @dataclass
@@ -184,6 +193,7 @@ def validate(cfg: TrainApp) -> list[str]:
     if not (Path(cfg.data.root) / "index.json").is_file():
         problems.append(f"data.root {cfg.data.root!r}: no demonstrations there (no index.json;"
                         " record them with `python -m robots.record`)")
+    problems += extra_problems("data.extra", cfg.data, cfg.data.extra)
     if cfg.loop.shards > 64:
         problems.append(f"loop.shards must be <= 64, got {cfg.loop.shards}")
     for key in ("init_from", "resume_dir"):
@@ -193,6 +203,8 @@ def validate(cfg: TrainApp) -> list[str]:
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
     problems += cfg.pipeline.validate()
+    if cfg.pipeline.enabled and cfg.pipeline.imitate:
+        problems += extra_problems("pipeline.imitate_extra", cfg.data, cfg.pipeline.imitate_extra)
     if cfg.pipeline.enabled and cfg.resume:
         problems.append("pipeline.enabled and resume exclude each other (resume the stage's "
                         "own run instead)")
@@ -204,6 +216,19 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"loop.shards {cfg.loop.shards} splits the batch over processes of the "
                         "numba backend; the torch backend runs it whole (loop.shards=1)")
     return problems
+
+
+def extra_problems(key: str, data: DataConfig, extra: list[str]) -> list[str]:
+    """The check of `extra` data folders (`DataConfig.extra`'s rule) named under `key`."""
+    out = []
+    for i, (name, root) in enumerate(zip(extra, replace(data, extra=extra).roots()[1:],
+                                         strict=True)):
+        if not (root / "index.json").is_file():
+            out.append(f"{key}[{i}] {name!r}: no demonstrations in {str(root)!r} (no index.json;"
+                       " record them with `python -m robots.record corpus=...`)")
+        elif root.resolve() == Path(data.root).resolve():
+            out.append(f"{key}[{i}] {name!r} is data.root itself")
+    return out
 
 
 def distributed_problems(cfg: TrainApp) -> list[str]:
@@ -245,8 +270,9 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
     flush_denormals()
     torch.manual_seed(cfg.seed)
     dtype = getattr(torch, cfg.dtype)
-    demos = [d for d in load_demos(cfg.data.root, actions=tuple(cfg.data.actions),
-                                   modes=tuple(cfg.data.modes))
+    demos = [d for i, root in enumerate(cfg.data.roots())
+             for d in load_demos(root, actions=tuple(cfg.data.actions), modes=tuple(cfg.data.modes),
+                                 allow_none=i > 0)
              if not (d.mode == "self" and d.action in cfg.data.observe_only)]
     ckpt = run_dir / "checkpoint"
     resume_tensors, resume_meta, init_from = None, None, None
@@ -332,6 +358,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         "wall_s": history["wall_s"], "epoch_at_target": history["epoch_at_target"],
         "wall_s_at_target": history.get("wall_s_at_target"),
         "target_mse": cfg.loop.target_mse, "actions": brain.actions,
+        "sequences": len(demos), "data": [str(r) for r in cfg.data.roots()],
         "backend": resolve(cfg.backend, cfg.device), "device": cfg.device, "dtype": cfg.dtype,
         "init_from": init_from,
         "distributed": {"ranks": ranks.world, "backend": distributed.backend_for(device)}

@@ -14,9 +14,9 @@ refuses to replace a folder that is not a recording (one holding files its index
 name), so `--out` can't delete a user's files.
 
 Validation: every index entry's keys are typed (`file` a relative path inside the folder,
-`offset_cm` / `view_deg` finite numbers, `steps` an integer, `outcome_ok` true or false), no
-sequence appears twice, and each file's arrays are checked for shape, length, dtype, range,
-labels and NaN.
+`offset_cm` / `view_deg` finite numbers, `steps` an integer, `outcome_ok` true or false, the
+optional `set_down_cm` a number), no sequence appears twice, and each file's arrays are checked
+for shape, length, dtype, range, labels and NaN.
 """
 
 from __future__ import annotations
@@ -65,6 +65,9 @@ class Demo:
     view_deg: float
     outcome_ok: bool
     arrays: dict[str, np.ndarray] = field(repr=False)
+    # how far (cm, to the right) the teacher's U set the block down from where it lifted it
+    # (`robots.teacher.TeacherConfig.u_set_down_m`; 0 in the paper's set)
+    set_down_cm: float = 0.0
 
     @property
     def steps(self) -> int:
@@ -231,7 +234,10 @@ def _is_sha(v) -> bool:
     return isinstance(v, str) and len(v) == 64 and all(c in "0123456789abcdef" for c in v)
 
 
-#: index entry key -> (check, what it must be); `outcome` and `sha256` are optional
+#: the largest U set-down displacement an index entry may name (cm)
+SET_DOWN_CM = 5.0
+#: index entry key -> (check, what it must be); `outcome`, `sha256` and `set_down_cm` (0 when
+#: absent) are optional
 ENTRY_TYPES = {
     "file": (lambda v: isinstance(v, str) and v.endswith(".npz"), "a file name ending in .npz"),
     "action": (lambda v: v in ACTIONS, f"one of {', '.join(ACTIONS)}"),
@@ -243,6 +249,8 @@ ENTRY_TYPES = {
     "steps": (lambda v: is_int(v) and 2 <= v <= MAX_STEPS, f"an integer in 2..{MAX_STEPS}"),
     "outcome_ok": (lambda v: isinstance(v, bool), "true or false"),
     "outcome": (lambda v: isinstance(v, str), "a string"),
+    "set_down_cm": (lambda v: is_real(v) and abs(v) <= SET_DOWN_CM,
+                    f"a number in [-{SET_DOWN_CM:g}, {SET_DOWN_CM:g}]"),
     "sha256": (lambda v: _is_sha(v), "64 hex digits"),
 }
 
@@ -261,9 +269,10 @@ def _check_entry(root: Path, where: str, e: dict) -> list[str]:
 
 
 def load_demos(root: Path | str = "data/demos", actions: tuple[str, ...] | None = None,
-               modes: tuple[str, ...] | None = None) -> list[Demo]:
+               modes: tuple[str, ...] | None = None, allow_none: bool = False) -> list[Demo]:
     """Load and validate every sequence in `root` (optionally only some actions / modes; a
-    selection that leaves none is an error too)."""
+    selection that leaves none is an error too, unless `allow_none`: a folder that only adds
+    to another's)."""
     root = Path(root)
     index, problems = _read_index(root)
     if index is None or problems:
@@ -280,13 +289,16 @@ def load_demos(root: Path | str = "data/demos", actions: tuple[str, ...] | None 
         problems += entry_problems
         if entry_problems:
             continue
-        key = (e["action"], e["mode"], float(e["offset_cm"]), float(e["view_deg"]))
+        set_down = float(e.get("set_down_cm", 0.0))
+        key = (e["action"], e["mode"], float(e["offset_cm"]), float(e["view_deg"]), set_down)
         for seen, k, what in ((seen_files, e["file"], "'file'"),
-                              (seen_keys, key, "'action', 'mode', 'offset_cm' and 'view_deg'")):
+                              (seen_keys, key, "'action', 'mode', 'offset_cm', 'view_deg' and "
+                                               "'set_down_cm'")):
             if k in seen:          # one problem per repeated entry
                 problems.append(f"{where}: sequences[{i}] repeats the {what} of sequences"
                                 f"[{seen[k]}] ({e['action']} {e['mode']} offset "
-                                f"{e['offset_cm']:g} cm view {e['view_deg']:g} deg)")
+                                f"{e['offset_cm']:g} cm view {e['view_deg']:g} deg set-down "
+                                f"{set_down:g} cm)")
                 break
         seen_files.setdefault(e["file"], i)
         seen_keys.setdefault(key, i)
@@ -314,8 +326,9 @@ def load_demos(root: Path | str = "data/demos", actions: tuple[str, ...] | None 
         if not p:
             demos.append(Demo(file=e["file"], action=e["action"], mode=e["mode"],
                               offset_cm=float(e["offset_cm"]), view_deg=float(e["view_deg"]),
-                              outcome_ok=e["outcome_ok"], arrays=arrays))
-    if not problems and not demos:
+                              outcome_ok=e["outcome_ok"], arrays=arrays,
+                              set_down_cm=set_down))
+    if not problems and not demos and not allow_none:
         problems.append(f"{root}: no sequences of actions {list(actions or ACTIONS)} in modes "
                         f"{list(modes or MODES)}")
     if problems:

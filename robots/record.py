@@ -4,6 +4,7 @@
     python -m robots.record --out /tmp/d   # elsewhere
     python -m robots.record corpus=large   # 152 sequences into data/demos_large/ (not shipped)
     python -m robots.record corpus=wide    # 32 sequences into data/demos_wide/ (not shipped)
+    python -m robots.record corpus=setdown # 3 sequences into data/demos_setdown/ (shipped)
 
 The set is Arie et al. (2011) Sec 3.1's: the robot's own RK, RL, UK, UL at object offsets -2, 0,
 +2 cm, and the demonstrator's at views 0, +15, -15 deg (RL is recorded in self mode too, as the
@@ -11,7 +12,10 @@ reference for judging imitation; training leaves it out). The `large` corpus, fo
 scale (`loop.distributed`, docs/sweeps.md), is the same four actions at 17 offsets (-2..+2 cm in
 0.25 cm steps) and 21 views (-25..+25 deg in 2.5 deg steps): 152 sequences. The `wide` corpus
 adds the offsets -3 and +3 cm to the shipped set (32 sequences), for acting beyond the taught
-+-2 cm (docs/results.md, *Every seed*).
++-2 cm (docs/results.md, *Every seed*). The `setdown` corpus (shipped) is the robot's own UL at
+-2, 0, +2 cm with U setting the block down 2 cm to the right of where it lifted it, so that L
+grasps the block elsewhere than where the action began; the imitation adds it to its teaching
+(`data.extra`; docs/mtrnn.md, *Imitation*).
 
 Recording is deterministic: on one machine the files are the same byte for byte; across CPUs
 MuJoCo's floats may differ in the last bits (measured: ~1e-9 in P, ~1e-6 in the block pose),
@@ -26,36 +30,58 @@ import hashlib
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 from robots.demos import SCHEMA_VERSION, RecordError, npz_bytes, replaceable_problems, write_demos
 from robots.model import mjcf_sha256
 from robots.outcome import ACTIONS, judge
-from robots.teacher import Teacher
+from robots.teacher import Teacher, TeacherConfig
 from runio.cli import Parser, guarded
 
 DATA = Path(__file__).resolve().parent.parent / "data"
-#: corpus -> (self-mode object offsets in cm, demonstrator views in deg, default folder)
+
+
+@dataclass(frozen=True)
+class Corpus:
+    """A set of teaching sequences: the robot's own actions at `offsets` (cm) and the
+    demonstrator's at `views` (deg), each action of `actions` with each U set-down displacement
+    of `set_downs` (cm to the right; `TeacherConfig.u_set_down_m`, only the U actions differ)."""
+    offsets: tuple[float, ...]
+    views: tuple[float, ...]
+    folder: Path
+    actions: tuple[str, ...] = ACTIONS
+    set_downs: tuple[float, ...] = (0.0,)
+
+
 CORPORA = {
-    "shipped": ((-2.0, 0.0, 2.0), (0.0, 15.0, -15.0), DATA / "demos"),
-    "large": (tuple(-2.0 + 0.25 * i for i in range(17)),
-              tuple(-25.0 + 2.5 * i for i in range(21)), DATA / "demos_large"),
-    "wide": ((-3.0, -2.0, 0.0, 2.0, 3.0), (0.0, 15.0, -15.0), DATA / "demos_wide"),
+    "shipped": Corpus((-2.0, 0.0, 2.0), (0.0, 15.0, -15.0), DATA / "demos"),
+    "large": Corpus(tuple(-2.0 + 0.25 * i for i in range(17)),
+                    tuple(-25.0 + 2.5 * i for i in range(21)), DATA / "demos_large"),
+    "wide": Corpus((-3.0, -2.0, 0.0, 2.0, 3.0), (0.0, 15.0, -15.0), DATA / "demos_wide"),
+    # the robot's own UL with U setting the block down 2 cm to the right of where it lifted it,
+    # for the imitation (docs/results.md, *L taught after a displaced U, in the imitation*)
+    "setdown": Corpus((-2.0, 0.0, 2.0), (), DATA / "demos_setdown", actions=("UL",),
+                      set_downs=(2.0,)),
 }
-OFFSETS_CM, VIEWS_DEG, DEFAULT_OUT = CORPORA["shipped"]
+OFFSETS_CM, VIEWS_DEG, DEFAULT_OUT = (CORPORA["shipped"].offsets, CORPORA["shipped"].views,
+                                      CORPORA["shipped"].folder)
 
 
-def sequence_plan(corpus: str = "shipped") -> list[tuple[str, str, float, float]]:
-    """(action, mode, offset_cm, view_deg) of every sequence of `corpus`, in file order."""
-    offsets, views, _ = CORPORA[corpus]
-    plan = [(a, "self", o, 0.0) for a in ACTIONS for o in offsets]
-    plan += [(a, "other", 0.0, v) for a in ACTIONS for v in views]
+def sequence_plan(corpus: str = "shipped") -> list[tuple[str, str, float, float, float]]:
+    """(action, mode, offset_cm, view_deg, set_down_cm) of every sequence of `corpus`, in file
+    order."""
+    c = CORPORA[corpus]
+    plan = [(a, "self", o, 0.0, sd) for a in c.actions for sd in c.set_downs for o in c.offsets]
+    plan += [(a, "other", 0.0, v, 0.0) for a in c.actions for v in c.views]
     return plan
 
 
-def file_name(action: str, mode: str, offset_cm: float, view_deg: float) -> str:
+def file_name(action: str, mode: str, offset_cm: float, view_deg: float,
+              set_down_cm: float = 0.0) -> str:
     if mode == "self":
-        return f"self_{action}_offset{offset_cm:+g}cm.npz"
+        moved = f"_setdown{set_down_cm:+g}cm" if set_down_cm else ""
+        return f"self_{action}_offset{offset_cm:+g}cm{moved}.npz"
     return f"other_{action}_view{view_deg:+g}deg.npz"
 
 
@@ -70,22 +96,26 @@ def record(out: Path | str | None = None,
     """
     if corpus not in CORPORA:
         raise RecordError(f"corpus must be one of {', '.join(CORPORA)}, got {corpus!r}")
-    out = CORPORA[corpus][2] if out is None else out
+    out = CORPORA[corpus].folder if out is None else out
     problems = replaceable_problems(out)
     if problems:             # before the recording's seconds are spent
         raise RecordError(problems[0])
     teacher = Teacher()
+    teachers = {0.0: teacher}       # one per U set-down, sharing the world
     files, entries = {}, []
     t0 = time.perf_counter()
     plan = sequence_plan(corpus)
-    for i, (action, mode, off, view) in enumerate(plan):
-        ep = teacher.run(action, mode=mode, offset_cm=off, view_deg=view)
+    for i, (action, mode, off, view, sd) in enumerate(plan):
+        if sd not in teachers:
+            teachers[sd] = Teacher(teacher.env, TeacherConfig(u_set_down_m=sd / 100))
+        ep = teachers[sd].run(action, mode=mode, offset_cm=off, view_deg=view)
         arrays = ep.arrays()
         outcome = judge(arrays["block"])
-        name = file_name(action, mode, off, view)
+        name = file_name(action, mode, off, view, sd)
         files[name] = npz_bytes(arrays)
         entry = {
             "file": name, "action": action, "mode": mode, "offset_cm": off, "view_deg": view,
+            **({"set_down_cm": sd} if sd else {}),
             "steps": int(len(arrays["P"])), "outcome_ok": outcome.ok(action),
             "outcome": outcome.label, "sha256": hashlib.sha256(files[name]).hexdigest(),
         }
@@ -123,7 +153,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="output folder (default: data/demos, data/demos_<corpus> for the others)")
     ap.add_argument("--corpus", choices=tuple(CORPORA), default="shipped",
                     help="shipped: the 24 sequences of the paper's set; large: 152; wide: 32, "
-                         "with offsets -3 and +3 cm (also written corpus=large)")
+                         "with offsets -3 and +3 cm; setdown: 3, the robot's UL with U setting "
+                         "the block down 2 cm to the right, for the imitation (also written "
+                         "corpus=large)")
     ap.add_argument("--quiet", action="store_true")
     # `corpus=large`, as the Hydra commands write their keys
     argv = [f"--corpus={a.split('=', 1)[1]}" if a.startswith("corpus=") else a

@@ -171,3 +171,50 @@ def test_several_problems_are_reported_together(recorded, tmp_path):
 def test_plan_is_the_papers():
     plan = sequence_plan()
     assert len(plan) == 24 and len(set(plan)) == 24
+
+
+SETDOWN = DEMOS.parent / "demos_setdown"
+
+
+def test_the_setdown_corpus_moves_the_block_before_l(tmp_path):
+    """data/demos_setdown (the imitation's extra teaching): the robot's own UL at the shipped
+    offsets, with U setting the block down about 2 cm to the right, so that L grasps it
+    elsewhere than where it started; a new recording matches the shipped files (same
+    tolerances as above)."""
+    record(tmp_path / "sd", verbose=False, corpus="setdown")
+    new, shipped = load_demos(tmp_path / "sd"), load_demos(SETDOWN)
+    assert [(d.action, d.mode, d.offset_cm, d.set_down_cm) for d in shipped] == [
+        ("UL", "self", o, 2.0) for o in (-2.0, 0.0, 2.0)]
+    for d1, d2 in zip(new, shipped, strict=True):
+        assert d1.file == d2.file and d1.outcome_ok
+        for k, tol in TOL.items():
+            np.testing.assert_allclose(d1.arrays[k], d2.arrays[k], rtol=0, atol=tol,
+                                       err_msg=f"{d1.file} {k}")
+    plain = {d.offset_cm: d for d in load_demos(DEMOS, actions=("UL",), modes=("self",))}
+    for d in shipped:
+        p = plain[d.offset_cm]
+        at_l = int(np.argmax(d.labels == "L"))
+        assert at_l == int(np.argmax(p.labels == "L")) > 0
+        moved = [x.block[at_l, 1] - x.block[0, 1] for x in (d, p)]     # where L begins; + left
+        assert abs(moved[1]) < 0.01 and moved[0] < -0.01, (d.file, moved)
+        assert moved[1] - moved[0] > 0.015, (d.file, moved)
+
+
+def test_sequences_differing_only_by_the_set_down_are_two(tmp_path):
+    root = tmp_path / "d"
+    shutil.copytree(SETDOWN, root)
+    index = json.loads((root / "index.json").read_text())
+    twin = dict(index["sequences"][0], file="twin.npz", set_down_cm=1.0)
+    shutil.copy(root / index["sequences"][0]["file"], root / "twin.npz")
+    index["sequences"].append(twin)
+    (root / "index.json").write_text(json.dumps(index))
+    assert [d.set_down_cm for d in load_demos(root)] == [2.0, 2.0, 2.0, 1.0]
+    index["sequences"][-1]["set_down_cm"] = 2.0
+    (root / "index.json").write_text(json.dumps(index))
+    with pytest.raises(DemoError, match="repeats the 'action', 'mode', 'offset_cm', 'view_deg' "
+                                        "and 'set_down_cm' of sequences\\[0\\]"):
+        load_demos(root)
+    index["sequences"][-1]["set_down_cm"] = "far"
+    (root / "index.json").write_text(json.dumps(index))
+    with pytest.raises(DemoError, match="'set_down_cm' must be a number in \\[-5, 5\\], got"):
+        load_demos(root)

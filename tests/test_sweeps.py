@@ -98,6 +98,9 @@ def test_the_pipeline_job_writes_every_headline_figure_into_one_summary(tmp_path
     assert set(s["pipeline"]["stages"]) == {"train", "imitate", "plan"}
     imitated = json.loads((tmp_path / "job" / "imitated" / "summary.json").read_text())
     assert imitated["actions"] == ["RK", "UK", "UL", "RL"] and imitated["epochs"] == 50
+    # the first training's 18 sequences, the demonstrator's 3 RL and the 3 UL with a displaced U
+    assert s["sequences"] == 18 and imitated["sequences"] == 24
+    assert imitated["data"] == [str(DEMOS), str(DEMOS.parent / "demos_setdown")]
     meta = json.loads((tmp_path / "job" / "imitated" / "checkpoint.json").read_text())
     assert meta["config"]["optim"]["lr"] == cfg.optim.continue_lr      # not the first's 0.003
     assert (tmp_path / "job" / "plan" / "summary.json").is_file()

@@ -114,6 +114,24 @@ def test_bad_values_fail_before_training(tmp_path):
     assert not (tmp_path / "x").exists()
 
 
+def test_extra_data_folders_are_checked_before_training():
+    """`data.extra` and the pipeline's `imitate_extra` name folders beside data.root; each
+    missing one (or data.root itself) is named in the config's one message."""
+    from apps.pipeline import PipelineConfig
+    from apps.train import validate
+
+    cfg = quick()
+    cfg.data.extra = ["demos_nowhere", "demos", "demos_setdown"]
+    cfg.pipeline = PipelineConfig(enabled=True, imitate_extra=["demos_gone"])
+    problems = validate(cfg)
+    assert [p.split(":")[0] for p in problems if "extra" in p] == [
+        "data.extra[0] 'demos_nowhere'", "data.extra[1] 'demos' is data.root itself",
+        "pipeline.imitate_extra[0] 'demos_gone'"]
+    assert str(ROOT / "data" / "demos_nowhere") in problems[0]
+    cfg.data.extra, cfg.pipeline.imitate_extra = ["demos_setdown"], ["demos_setdown"]
+    assert validate(cfg) == []
+
+
 @pytest.mark.parametrize("arg,needle", [("lopp.epochs=3", "lopp"),
                                         ("loop.epochs=many", "loop.epochs"),
                                         ("optim=adamw", "adam sgd"),
@@ -126,7 +144,9 @@ def test_bad_values_fail_before_training(tmp_path):
                                         ("optim.continue_lr=0",
                                          "optim.continue_lr must be in (0, 10]"),
                                         ("loop.input_noise_on=[P,Vv]",
-                                         "loop.input_noise_on has ['Vv']")])
+                                         "loop.input_noise_on has ['Vv']"),
+                                        ("data.extra=[demos_nowhere]",
+                                         "data.extra[0] 'demos_nowhere': no demonstrations in")])
 def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
     r = subprocess.run([sys.executable, str(ROOT / "train.py"), arg,
                         f"hydra.run.dir={tmp_path}/run"], capture_output=True, text=True,

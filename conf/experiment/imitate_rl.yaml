@@ -8,6 +8,10 @@ init_from: outputs/latest
 data:
   actions: [RK, UK, UL, RL]
   observe_only: [RL]
+  # and the robot's own UL with U setting the block down to the right (not in the paper): L
+  # then grasps the block elsewhere than where the action began, as it must after R
+  # (docs/mtrnn.md, *Imitation*; python -m robots.record corpus=setdown)
+  extra: [demos_setdown]    # data/demos_setdown, beside data.root
 loop:
   epochs: 750
 # the optimizer's continuation rate (conf/optim/*.yaml; Adam 0.0005, a gentle continuation);
