@@ -416,7 +416,9 @@ def test_fuzz_command_line_overrides(app, capsys, tmp_path, monkeypatch):
     free = {"name", "data.root", "checkpoint", "goal.name", "goal.description", "scenario.name",
             "scenario.paper", "scenario.description", "architecture", "resume_dir",
             "init_from", "goal.yaw_deg", "scenario.done_when", "task.name", "task.description",
-            "task.paper"}
+            "task.paper",
+            # checked only where the pipeline runs (folders beside data.root)
+            "pipeline.imitate_extra"}
     for key, value in overrides_of(cfg):
         if isinstance(value, list):
             trials = ["abc", "[abc]", "nan"]
