@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -64,10 +64,13 @@ class DataConfig:
     # imitation adds the robot's UL with a displaced U: conf/experiment/imitate_rl.yaml)
     extra: list[str] = field(default_factory=list)
 
+    def beside_root(self, name: str) -> Path:
+        """Where an `extra` folder is: `name` taken from root's parent."""
+        return Path(self.root).parent / name
+
     def roots(self) -> list[Path]:
         """`root`, then the `extra` folders."""
-        base = Path(self.root).parent
-        return [Path(self.root), *(base / e for e in self.extra)]
+        return [Path(self.root), *map(self.beside_root, self.extra)]
 
 
 @dataclass
@@ -221,8 +224,8 @@ def validate(cfg: TrainApp) -> list[str]:
 def extra_problems(key: str, data: DataConfig, extra: list[str]) -> list[str]:
     """The check of `extra` data folders (`DataConfig.extra`'s rule) named under `key`."""
     out = []
-    for i, (name, root) in enumerate(zip(extra, replace(data, extra=extra).roots()[1:],
-                                         strict=True)):
+    for i, name in enumerate(extra):
+        root = data.beside_root(name)
         if not (root / "index.json").is_file():
             out.append(f"{key}[{i}] {name!r}: no demonstrations in {str(root)!r} (no index.json;"
                        " record them with `python -m robots.record corpus=...`)")

@@ -64,8 +64,7 @@ CORPORA = {
     "setdown": Corpus((-2.0, 0.0, 2.0), (), DATA / "demos_setdown", actions=("UL",),
                       set_downs=(2.0,)),
 }
-OFFSETS_CM, VIEWS_DEG, DEFAULT_OUT = (CORPORA["shipped"].offsets, CORPORA["shipped"].views,
-                                      CORPORA["shipped"].folder)
+DEFAULT_OUT = CORPORA["shipped"].folder
 
 
 def sequence_plan(corpus: str = "shipped") -> list[tuple[str, str, float, float, float]]:
