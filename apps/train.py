@@ -43,7 +43,7 @@ from mtrnn.trainer import (
     optimizer_tensors,
     train_loop,
 )
-from robots.demos import MODES, load_demos
+from robots.demos import MODES, load_folders
 from robots.env import OFFSET_CM, placement_problems
 from robots.outcome import ACTIONS
 from runio.atomic import write_json
@@ -273,9 +273,8 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
     flush_denormals()
     torch.manual_seed(cfg.seed)
     dtype = getattr(torch, cfg.dtype)
-    demos = [d for i, root in enumerate(cfg.data.roots())
-             for d in load_demos(root, actions=tuple(cfg.data.actions), modes=tuple(cfg.data.modes),
-                                 allow_none=i > 0)
+    demos = [d for d in load_folders(cfg.data.roots(), actions=tuple(cfg.data.actions),
+                                     modes=tuple(cfg.data.modes))
              if not (d.mode == "self" and d.action in cfg.data.observe_only)]
     ckpt = run_dir / "checkpoint"
     resume_tensors, resume_meta, init_from = None, None, None

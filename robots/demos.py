@@ -56,6 +56,21 @@ class DemoError(ValueError):
                          + "\n  ".join(problems))
 
 
+#: The fields of `sequence_key`, as the refusal of a repeated sequence names them.
+KEY_FIELDS = "'action', 'mode', 'offset_cm', 'view_deg' and 'set_down_cm'"
+
+
+def sequence_key(action: str, mode: str, offset_cm, view_deg, set_down_cm=0.0) -> tuple:
+    """A sequence's identity: its action, mode, offset, view and set-down (`KEY_FIELDS`)."""
+    return action, mode, float(offset_cm), float(view_deg), float(set_down_cm)
+
+
+def describe_key(key: tuple) -> str:
+    action, mode, offset, view, set_down = key
+    return (f"{action} {mode} offset {offset:g} cm view {view:g} deg set-down "
+            f"{set_down:g} cm")
+
+
 @dataclass
 class Demo:
     file: str
@@ -72,6 +87,12 @@ class Demo:
     @property
     def steps(self) -> int:
         return len(self.arrays["P"])
+
+    @property
+    def key(self) -> tuple:
+        """What makes a sequence itself (`sequence_key`): no two loaded at once may share it."""
+        return sequence_key(self.action, self.mode, self.offset_cm, self.view_deg,
+                            self.set_down_cm)
 
     def __getattr__(self, name: str) -> np.ndarray:
         arrays = self.__dict__.get("arrays", {})
@@ -290,15 +311,11 @@ def load_demos(root: Path | str = "data/demos", actions: tuple[str, ...] | None 
         if entry_problems:
             continue
         set_down = float(e.get("set_down_cm", 0.0))
-        key = (e["action"], e["mode"], float(e["offset_cm"]), float(e["view_deg"]), set_down)
-        for seen, k, what in ((seen_files, e["file"], "'file'"),
-                              (seen_keys, key, "'action', 'mode', 'offset_cm', 'view_deg' and "
-                                               "'set_down_cm'")):
+        key = sequence_key(e["action"], e["mode"], e["offset_cm"], e["view_deg"], set_down)
+        for seen, k, what in ((seen_files, e["file"], "'file'"), (seen_keys, key, KEY_FIELDS)):
             if k in seen:          # one problem per repeated entry
                 problems.append(f"{where}: sequences[{i}] repeats the {what} of sequences"
-                                f"[{seen[k]}] ({e['action']} {e['mode']} offset "
-                                f"{e['offset_cm']:g} cm view {e['view_deg']:g} deg set-down "
-                                f"{set_down:g} cm)")
+                                f"[{seen[k]}] ({describe_key(key)})")
                 break
         seen_files.setdefault(e["file"], i)
         seen_keys.setdefault(key, i)
@@ -331,6 +348,31 @@ def load_demos(root: Path | str = "data/demos", actions: tuple[str, ...] | None 
     if not problems and not demos and not allow_none:
         problems.append(f"{root}: no sequences of actions {list(actions or ACTIONS)} in modes "
                         f"{list(modes or MODES)}")
+    if problems:
+        raise DemoError(problems)
+    return demos
+
+
+def load_folders(roots: list[Path | str], actions: tuple[str, ...] | None = None,
+                 modes: tuple[str, ...] | None = None) -> list[Demo]:
+    """`load_demos` of each folder in turn, the first with at least one sequence selected, the
+    others possibly none (they add to it). A sequence that an earlier folder already holds (the
+    same `KEY_FIELDS`) is refused as within one folder: loaded twice it would silently weigh
+    double in training. Every folder's problems come in one `DemoError`."""
+    demos, problems, seen = [], [], {}
+    for i, root in enumerate(map(Path, roots)):
+        try:
+            got = load_demos(root, actions, modes, allow_none=i > 0)
+        except DemoError as ex:
+            problems += ex.problems
+            continue
+        for d in got:
+            if d.key in seen:
+                problems.append(f"{root / d.file}: repeats {seen[d.key]} of an earlier folder "
+                                f"({describe_key(d.key)}); leave one of the two folders out")
+            else:
+                seen[d.key] = root / d.file
+        demos += got
     if problems:
         raise DemoError(problems)
     return demos

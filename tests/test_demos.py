@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robots.demos import DemoError, load_demos, npz_bytes
+from robots.demos import DemoError, load_demos, load_folders, npz_bytes
 from robots.model import mjcf_sha256
 from robots.record import record, sequence_plan
 
@@ -218,3 +218,20 @@ def test_sequences_differing_only_by_the_set_down_are_two(tmp_path):
     (root / "index.json").write_text(json.dumps(index))
     with pytest.raises(DemoError, match="'set_down_cm' must be a number in \\[-5, 5\\], got"):
         load_demos(root)
+
+
+def test_a_sequence_in_two_folders_is_refused(tmp_path):
+    """Folders loaded together (data.root and data.extra) may not hold the same sequence twice:
+    it would weigh double in training without a word. Each repeat is named with the folder
+    that had it first; folders that only add new sequences load as one list."""
+    assert len(load_folders([DEMOS, SETDOWN])) == 27
+    copy = tmp_path / "demos_copy"
+    shutil.copytree(SETDOWN, copy)
+    with pytest.raises(DemoError, match="3 problems") as ex:
+        load_folders([DEMOS, SETDOWN, copy])
+    first = load_demos(SETDOWN)[0]
+    assert ex.value.problems[0] == (
+        f"{copy / first.file}: repeats {SETDOWN / first.file} of an earlier folder (UL self "
+        "offset -2 cm view 0 deg set-down 2 cm); leave one of the two folders out")
+    # the selection counts: a folder whose repeats are not selected adds nothing, and is fine
+    assert len(load_folders([DEMOS, copy], actions=("RK", "UK"))) == 12

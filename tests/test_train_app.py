@@ -2,6 +2,7 @@
 
 import json
 import re
+import shutil
 import subprocess
 import sys
 from dataclasses import replace
@@ -15,6 +16,7 @@ from mtrnn.brain import Brain
 from mtrnn.checkpoint import CheckpointError
 from mtrnn.model import MTRNNConfig
 from mtrnn.trainer import LoopConfig
+from robots.demos import DemoError
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -155,6 +157,20 @@ def test_cli_rejects_wrong_key_or_value(tmp_path, arg, needle):
     assert needle in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not (tmp_path / "run" / "checkpoint.json").exists()
+
+
+def test_a_sequence_in_root_and_extra_fails_before_training(tmp_path):
+    """data.extra naming a copy of data.root's sequences is refused in one message, before the
+    run's folder is made."""
+    data = tmp_path / "data"
+    shutil.copytree(ROOT / "data" / "demos", data / "demos")
+    shutil.copytree(ROOT / "data" / "demos", data / "demos_again")
+    cfg = quick()
+    cfg.data.root, cfg.data.extra = str(data / "demos"), ["demos_again"]
+    with pytest.raises(DemoError, match="(?s)18 problems.*demos_again/.*repeats .*demos/.* of an "
+                                        "earlier folder"):
+        run(cfg, tmp_path / "x", log=lambda *_: None)
+    assert not (tmp_path / "x").exists()
 
 
 @pytest.mark.parametrize("overrides,lr", [
