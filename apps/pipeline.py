@@ -25,6 +25,8 @@ class PipelineConfig:
     imitate_epochs: int = 750       # at the optimizer's `optim.continue_lr`
     # folders of sequences the imitation adds to the first training's (`data.extra`)
     imitate_extra: list[str] = field(default_factory=lambda: ["demos_setdown"])
+    # rounds of practice after the imitation (`practice.rounds`, mtrnn.practice)
+    imitate_practice: int = 4
     goal: str = "left"          # conf/goal/<goal>.yaml; empty: no planning stage
 
     def validate(self) -> list[str]:
@@ -37,6 +39,9 @@ class PipelineConfig:
             p.append(f"pipeline.imitate has unknown actions {bad}; known: {', '.join(ACTIONS)}")
         if self.imitate_epochs < 1:
             p.append(f"pipeline.imitate_epochs must be >= 1, got {self.imitate_epochs}")
+        if not 0 <= self.imitate_practice <= 100:
+            p.append(f"pipeline.imitate_practice must be in 0..100, got "
+                     f"{self.imitate_practice}")
         known = sorted(g.stem for g in GOALS.glob("*.yaml"))
         if self.goal and self.goal not in known:
             p.append(f"pipeline.goal: unknown goal {self.goal!r}; goals: {', '.join(known)}")
@@ -66,6 +71,7 @@ def continue_pipeline(cfg, run_dir: Path, first: dict, train, log=print) -> dict
                                                               *p.imitate_extra]))),
                        loop=replace(cfg.loop, epochs=p.imitate_epochs),
                        optim=replace(cfg.optim, lr=cfg.optim.continue_lr),
+                       practice=replace(cfg.practice, rounds=p.imitate_practice),
                        pipeline=replace(p, enabled=False))
         log(f"pipeline: imitating {', '.join(p.imitate)} from the demonstrator")
         second = train(icfg, run_dir / "imitated", log=log)
@@ -103,6 +109,8 @@ def headline(first: dict, second: dict | None, planned: dict | None, p: Pipeline
     if second is not None:
         h["mse_imitated"] = second["mse"]
         h["imitate_wall_s"] = second["wall_s"]
+        if second.get("practice"):
+            h["practice_wall_s"] = second["practice"]["wall_s"]
         h["is_map_x_imitated"] = second["is_map"]["share"].get("X", 0.0)
         for a in p.imitate:
             r = second.get("execution", {}).get(a)

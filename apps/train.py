@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +31,7 @@ from mtrnn.execute import (
     success_table,
 )
 from mtrnn.model import MTRNNConfig
+from mtrnn.practice import PracticeConfig, practise
 from mtrnn.threads import torch_threads
 from mtrnn.trainer import (
     LoopConfig,
@@ -43,10 +44,10 @@ from mtrnn.trainer import (
     optimizer_tensors,
     train_loop,
 )
-from robots.demos import MODES, load_folders
+from robots.demos import MODES, load_folders, npz_bytes
 from robots.env import OFFSET_CM, placement_problems
 from robots.outcome import ACTIONS
-from runio.atomic import write_json
+from runio.atomic import write_bytes, write_json
 from runio.checks import is_int, is_real, nonfinite, show
 from runio.cli import append_log
 from runio.process import flush_denormals
@@ -110,6 +111,9 @@ class TrainApp:
     optim: OptimConfig = field(default_factory=OptimConfig)
     loop: LoopConfig = field(default_factory=LoopConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
+    # after training: act out the data.observe_only actions, keep the runs that worked and
+    # train on them (mtrnn.practice; experiment=imitate_rl practises 4 rounds)
+    practice: PracticeConfig = field(default_factory=PracticeConfig)
     # then imitate and plan in the same job (apps.pipeline; experiment=pipeline)
     pipeline: PipelineConfig = field(default_factory=PipelineConfig)
     # a figure of summary.json the command returns to Hydra's sweeper (hydra/sweeper=optuna,
@@ -206,6 +210,16 @@ def validate(cfg: TrainApp) -> list[str]:
     if cfg.dtype not in ("float32", "float64"):
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
     problems += cfg.pipeline.validate()
+    problems += cfg.practice.validate()
+    if cfg.practice.rounds:
+        if not cfg.data.observe_only:
+            problems.append("practice.rounds > 0 practises the actions learned only by "
+                            "watching (data.observe_only), and there are none")
+        if cfg.resume:
+            problems.append("practice.rounds > 0 and resume exclude each other (resume the "
+                            "training, then practise from it with init_from)")
+        if cfg.loop.distributed:
+            problems.append("practice.rounds > 0 and loop.distributed exclude each other")
     if cfg.pipeline.enabled and cfg.pipeline.imitate:
         problems += extra_problems("pipeline.imitate_extra", cfg.data, cfg.pipeline.imitate_extra)
     if cfg.pipeline.enabled and cfg.resume:
@@ -351,6 +365,8 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
             distributed.close()
     if not writes:          # rank 0 evaluates and writes
         return {"rank": ranks.rank, "epochs": len(history["loss"]), "loss": history["loss"][-1]}
+    practice = _practise(cfg, brain, demos, device, run_dir, history, log, writer) \
+        if cfg.practice.rounds else None
     mse, by_mod = final_mse(brain, batch)
     log(f"trained {len(history['loss'])} epochs in {history['wall_s']:.1f} s "
         f"({resolve(cfg.backend, cfg.device)} backend on {cfg.device}): MSE {mse:.6f} "
@@ -369,6 +385,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         "tpm": {k: {"quantisation_error": brain.maps[k].quantisation_error(x),
                     "topographic_error": brain.maps[k].topographic_error(x)}
                 for k, x in _tpm_data(demos).items()},
+        "practice": practice,
     }
     summary.update(evaluate(brain, demos, cfg.eval, writer, run_dir, log,
                             step=len(history["loss"])))
@@ -391,6 +408,9 @@ def resume_problems(meta: dict, cfg: TrainApp, brain: Brain, demos) -> list[str]
     the sequences' actions)."""
     p = []
     epoch, h = meta.get("epoch"), meta.get("history")
+    if meta.get("practice"):
+        p.append("it was practised after its training (practice.rounds): resume the training "
+                 "it started from instead")
     if not (is_int(epoch) and epoch >= 0):
         p.append(f"'epoch' must be an integer >= 0, got {show(epoch)} (a checkpoint not "
                  "written by training)")
@@ -416,6 +436,46 @@ def resume_problems(meta: dict, cfg: TrainApp, brain: Brain, demos) -> list[str]
     if other:
         p.append(f"the sequences hold actions {other} it has not learned ({brain.actions})")
     return p
+
+
+def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history: dict, log,
+              writer) -> dict:
+    """`cfg.practice.rounds` rounds of practice of `data.observe_only` (`mtrnn.practice`), each
+    followed by `practice.epochs` of training on `demos` plus the kept runs, the IS table
+    frozen; the kept runs are written to <run>/practice/ and the checkpoint is the practised
+    model. Returns summary.json's `practice`."""
+    pc, ev = cfg.practice, cfg.eval
+    optim = replace(cfg.optim, is_lr_scale=0.0)
+    loop = replace(cfg.loop, epochs=pc.epochs, stop_at_target=False)
+    t0 = time.perf_counter()
+
+    def train(kept):
+        rows = demos + kept
+        batch = make_batch(rows, brain.maps, brain.actions)
+        if cfg.loop.input_noise > 0:
+            batch = with_input_noise(batch, rows, brain.maps, cfg.loop.input_noise,
+                                     cfg.loop.input_variants, cfg.model.seed,
+                                     tuple(cfg.loop.input_noise_on))
+        train_loop(brain, batch, optim, loop, backend=cfg.backend, device=device)
+
+    kept, rounds = practise(brain, list(cfg.data.observe_only), pc, train, log, ev.noise,
+                            tuple(ev.feedback), ev.lead, ev.decode)
+    for rep in rounds:
+        for a, n in rep["succeeded"].items():
+            writer.add_scalar(f"practice/{a}_success", n / rep["runs"][a], rep["round"] + 1)
+    folder = run_dir / "practice"
+    folder.mkdir(parents=True, exist_ok=True)
+    for d in kept:
+        write_bytes(folder / d.file, npz_bytes(d.arrays))
+    out = {"rounds": rounds, "kept": [d.file for d in kept], "folder": "practice",
+           "wall_s": time.perf_counter() - t0}
+    brain.save(run_dir / "checkpoint", None, {"epoch": len(history["loss"]) - 1,
+                                              "history": history, "config": asdict(cfg),
+                                              "practice": {"rounds": pc.rounds,
+                                                           "kept": out["kept"]}})
+    log(f"practised {pc.rounds} rounds in {out['wall_s']:.1f} s; {len(kept)} runs kept "
+        f"in {folder}")
+    return out
 
 
 def _quiet(msg: str) -> None:

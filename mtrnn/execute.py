@@ -71,10 +71,15 @@ def feedback_problems(name: str, feedback) -> list[str]:
 @dataclass
 class Execution:
     outcome: Outcome
-    P: np.ndarray
+    P: np.ndarray        # (T, 8) the arm's readings the network acted on (with sensor noise)
     P_hat: np.ndarray
     block: np.ndarray
     Vv: np.ndarray
+    Vd: np.ndarray       # (T, 2) the neck's readings, as P
+    # (T, 8) and (T, 2): the same without the sensor noise, as the teacher's recordings have
+    # them (what `mtrnn.practice` keeps of a run)
+    P_clean: np.ndarray
+    Vd_clean: np.ndarray
 
 
 @torch.no_grad()
@@ -159,7 +164,8 @@ def follow(env: Hoap3Env, P: np.ndarray, offset_cm: float = 0.0, seed: int | Non
 def _act(env: Hoap3Env, obs, predict, steps: int, lead: float) -> Execution:
     """Steps 1 .. steps-1 from observation `obs`: `predict(obs)` gives the next posture P_hat,
     the arm target is P_hat + lead (P_hat - measured P); the whole course is recorded and judged."""
-    P, P_hat, block, Vv = [obs.P], [obs.P], [obs.block], [obs.Vv]
+    P, P_hat, block, Vv, Vd, clean = [obs.P], [obs.P], [obs.block], [obs.Vv], [obs.Vd], \
+        [env.readings()]
     for _ in range(steps - 1):
         p_hat = predict(obs)
         obs = env.step_scaled(target(p_hat, obs.P, lead))
@@ -167,8 +173,12 @@ def _act(env: Hoap3Env, obs, predict, steps: int, lead: float) -> Execution:
         P_hat.append(p_hat)
         block.append(obs.block)
         Vv.append(obs.Vv)
+        Vd.append(obs.Vd)
+        clean.append(env.readings())
     block = np.asarray(block)
-    return Execution(judge(block), np.asarray(P), np.asarray(P_hat), block, np.asarray(Vv))
+    return Execution(judge(block), np.asarray(P), np.asarray(P_hat), block, np.asarray(Vv),
+                     np.asarray(Vd), np.asarray([c[0] for c in clean]),
+                     np.asarray([c[1] for c in clean]))
 
 
 def trial_seed(seed: int, k: int, offset_cm: float = 0.0) -> int:

@@ -322,15 +322,21 @@ class Hoap3Env:
         b = self.scene.block_qpos
         return self.data.qpos[b:b + 7].copy()
 
-    def observe(self) -> Observation:
+    def readings(self, noise: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """The arm's and the neck's joint readings, scaled (P, Vd); with `noise`, the sensor
+        noise of `EnvConfig.obs_noise` added (what `observe` reports), else as the teacher's
+        recordings have them."""
         d, sc = self.data, self.scene
         P = scale(d.qpos[sc.arm_qpos], sc.arm_range)
         Vd = scale(d.qpos[sc.neck_qpos], sc.neck_range)
-        if self.cfg.obs_noise > 0:
+        if noise and self.cfg.obs_noise > 0:
             P = P + self.rng.normal(0, self.cfg.obs_noise, P.shape)
             Vd = Vd + self.rng.normal(0, self.cfg.obs_noise, Vd.shape)
         # Soft joint limits let a joint pass its range by a hair; encoders report the range.
-        P, Vd = np.clip(P, 0, 1), np.clip(Vd, 0, 1)
+        return np.clip(P, 0, 1), np.clip(Vd, 0, 1)
+
+    def observe(self) -> Observation:
+        P, Vd = self.readings(noise=True)
         return Observation(P=P, Vd=Vd, Vv=CLASS_VALUES[self._classes].ravel(),
-                           block=self.block_pose(), classes=self._classes.copy(), t=float(d.time),
+                           block=self.block_pose(), classes=self._classes.copy(), t=float(self.data.time),
                            own=self._own.copy())

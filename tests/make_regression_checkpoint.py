@@ -9,8 +9,8 @@ Runs `python train.py` (skipping the simulator evaluation) into a temporary run 
 exports the trained weights without the optimizer state. The committed models predate the
 defaults `model.seed=0` and `optim.is_lr_scale=0.1` (2026-12-17) and the imitation's extra
 teaching (data/demos_setdown, 2026-12-17): they were made with seed 1, one learning rate for the
-IS and the imitation on the paper's set alone (`OLD_DEFAULTS`), which the tests' figures were
-measured on. Rerun it
+IS and the imitation on the paper's set alone, without the practice that follows it since
+2026-12-18 (`OLD_DEFAULTS`), which the tests' figures were measured on. Rerun it
 whenever data/demos/ or the model changes, then rerun the tests. The float sums, and so the
 models, depend on the machine's BLAS (see README): the committed first model was made on an
 Intel (SkylakeX OpenBLAS) VM, the imitation model from it on an AMD (Haswell OpenBLAS) one.
@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 DEST = ROOT / "tests" / "data" / "regression" / "checkpoint"
 IMITATION = ROOT / "tests" / "data" / "imitation" / "checkpoint"
-OLD_DEFAULTS = ["model.seed=1", "optim.is_lr_scale=1.0", "data.extra=[]"]
+OLD_DEFAULTS = ["model.seed=1", "optim.is_lr_scale=1.0", "data.extra=[]", "practice.rounds=0"]
 
 
 def make(dest: Path, args: list[str], made_by: str) -> None:

@@ -85,7 +85,8 @@ def test_the_pipeline_job_writes_every_headline_figure_into_one_summary(tmp_path
     train, imitate RL, plan for left, and one summary.json with the headline figures."""
     cfg = TrainApp(data=DataConfig(root=str(DEMOS)), loop=LoopConfig(epochs=200),
                    eval=EvalConfig(is_map_n=5, trials=1, offsets=[0.0]),
-                   pipeline=PipelineConfig(enabled=True, imitate_epochs=50))
+                   pipeline=PipelineConfig(enabled=True, imitate_epochs=50,
+                                           imitate_practice=1))
     s = run(cfg, tmp_path / "job", log=lambda *_: None)
     on_disk = json.loads((tmp_path / "job" / "summary.json").read_text())
     assert on_disk["pipeline"]["headline"] == pytest.approx(s["pipeline"]["headline"])
@@ -93,11 +94,12 @@ def test_the_pipeline_job_writes_every_headline_figure_into_one_summary(tmp_path
     for k in ("mse", "mse_imitated", "executed_RK", "executed_UK", "executed_UL",
               "executed_trained", "imitated_RL", "plans_found", "plans_reached", "iis_reached",
               "recognition_first", "recognition_imitated", "is_map_x", "train_wall_s",
-              "imitate_wall_s", "plan_wall_s"):
+              "imitate_wall_s", "practice_wall_s", "plan_wall_s"):
         assert k in h, k
     assert set(s["pipeline"]["stages"]) == {"train", "imitate", "plan"}
     imitated = json.loads((tmp_path / "job" / "imitated" / "summary.json").read_text())
     assert imitated["actions"] == ["RK", "UK", "UL", "RL"] and imitated["epochs"] == 50
+    assert [r["runs"] for r in imitated["practice"]["rounds"]] == [{"RL": 24}]
     # the first training's 18 sequences, the demonstrator's 3 RL and the 3 UL with a displaced U
     assert s["sequences"] == 18 and imitated["sequences"] == 24
     assert imitated["data"] == [str(DEMOS), str(DEMOS.parent / "demos_setdown")]

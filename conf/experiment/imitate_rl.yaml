@@ -14,6 +14,11 @@ data:
   extra: [demos_setdown]    # data/demos_setdown, beside data.root
 loop:
   epochs: 750
+# then the robot practises RL: it acts it out at placements halfway between the evaluation's,
+# keeps the runs that worked as its own sequences and trains on them, 4 rounds (not in the
+# paper; mtrnn/practice.py, docs/mtrnn.md *Practice*)
+practice:
+  rounds: 4
 # the optimizer's continuation rate (conf/optim/*.yaml; Adam 0.0005, a gentle continuation);
 # `optim.lr=...` after the experiment still sets the imitation's rate itself
 optim:

@@ -1,0 +1,112 @@
+"""Practice after imitation (mtrnn.practice): the robot's successful runs become its own
+sequences, recorded without the sensor noise, the newest kept per placement, and the
+imitation's run trains on them and says so in its summary, checkpoint and folder."""
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from apps.train import DataConfig, EvalConfig, TrainApp, resume_problems, run, validate
+from mtrnn.brain import Brain
+from mtrnn.checkpoint import load as load_ckpt
+from mtrnn.execute import execute
+from mtrnn.practice import PracticeConfig, keep_newest, practise
+from mtrnn.trainer import LoopConfig, OptimConfig
+from robots.demos import Demo, load_npz
+from robots.env import EnvConfig, Hoap3Env
+
+ROOT = Path(__file__).resolve().parent.parent
+REGRESSION = ROOT / "tests" / "data" / "regression"
+
+
+@pytest.fixture(scope="module")
+def brain():
+    return Brain.load(REGRESSION / "checkpoint")[0]
+
+
+def test_a_run_records_its_readings_without_the_sensor_noise(brain):
+    """What practice keeps of a run is the joint readings without the sensor noise (as the
+    teacher's recordings are); the network acted on the noisy ones."""
+    noise = 0.005
+    env = Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=3))
+    run_ = execute(brain, brain.is_of("UL"), env, 0.0, steps=40, seed=3)
+    for noisy, clean in ((run_.P, run_.P_clean), (run_.Vd, run_.Vd_clean)):
+        inside = (clean > 0.02) & (clean < 0.98)          # where the clip leaves the noise
+        err = (noisy - clean)[inside]
+        assert 0.6 * noise < err.std() < 1.4 * noise
+        assert abs(err.mean()) < 0.3 * noise
+    quiet = execute(brain, brain.is_of("UL"), Hoap3Env(), 0.0, steps=40, seed=3)
+    np.testing.assert_array_equal(quiet.P, quiet.P_clean)
+    np.testing.assert_array_equal(quiet.Vd, quiet.Vd_clean)
+
+
+def _demo(action, off, name):
+    return Demo(file=name, action=action, mode="self", offset_cm=off, view_deg=0.0,
+                outcome_ok=True, arrays={"P": np.zeros((2, 8))})
+
+
+def test_the_newest_runs_are_kept_per_action_and_placement():
+    kept = keep_newest([], [_demo("RL", 0.25, "a"), _demo("RL", 0.25, "b"),
+                            _demo("RL", -0.25, "c")], keep=2)
+    kept = keep_newest(kept, [_demo("RL", 0.25, "d"), _demo("UL", 0.25, "e")], keep=2)
+    assert [d.file for d in kept] == ["b", "c", "d", "e"]     # "a" dropped for "d"
+
+
+def test_practice_rounds_train_on_the_successful_runs(brain):
+    """Each round's successes (outcome = the action) are self-mode sequences of that action at
+    their placement; the training gets the kept ones after every round."""
+    got = []
+    cfg = PracticeConfig(rounds=2, offsets=[-0.25, 0.25], trials=1, keep=1, epochs=1)
+    kept, report = practise(brain, ["UL"], cfg, lambda k: got.append(list(k)),
+                            log=lambda *_: None)
+    assert [r["runs"]["UL"] for r in report] == [2, 2]
+    assert all(r["succeeded"]["UL"] >= 1 for r in report)     # the shipped UL at +-0.25 cm
+    assert len(got) == 2 and got[-1] == kept
+    assert len(kept) == report[-1]["succeeded"]["UL"]          # keep=1: round 2's replace
+    for d in kept:
+        assert (d.action, d.mode) == ("UL", "self") and d.file.startswith("UL_round1_")
+        assert d.arrays["P"].shape == (brain.lengths["UL"], 8)
+        assert d.arrays["Vv"].shape == (brain.lengths["UL"], 192)
+        assert d.arrays["block"][-1, 1] >= 0.05                # left, where UL puts it
+
+
+def test_practice_settings_are_checked():
+    bad = PracticeConfig(rounds=-1, trials=0, seed=0, offsets=[9.0])
+    problems = bad.validate()
+    for needle in ("practice.rounds must be in 0..100", "practice.trials must be >= 1",
+                   "practice.seed must be >= 1 (seed 0 is the evaluation's",
+                   "practice.offsets"):
+        assert any(needle in p for p in problems), (needle, problems)
+    cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
+                   practice=PracticeConfig(rounds=1))
+    assert any("data.observe_only), and there are none" in p for p in validate(cfg))
+
+
+def test_an_imitation_run_with_practice_keeps_its_runs(tmp_path):
+    """A run with practice writes the kept runs into <run>/practice/, its summary says what
+    each round did, and its checkpoint is the practised model, which resume refuses."""
+    start = tmp_path / "first"
+    shutil.copytree(REGRESSION, start)
+    cfg = TrainApp(
+        init_from=str(start),
+        # UL learned "by watching" here: its own sequences are left out, and it is practised
+        data=DataConfig(root=str(ROOT / "data/demos"), observe_only=["UL"]),
+        loop=LoopConfig(epochs=2, checkpoint_every=2, log_every=1),
+        optim=OptimConfig(lr=0.0005),
+        eval=EvalConfig(is_map_n=3, execute=False, recognize=False),
+        practice=PracticeConfig(rounds=1, offsets=[0.25], trials=2, epochs=2))
+    summary = run(cfg, tmp_path / "run", log=lambda *_: None)
+    rounds = summary["practice"]["rounds"]
+    assert len(rounds) == 1 and rounds[0]["runs"] == {"UL": 2}
+    kept = summary["practice"]["kept"]
+    assert len(kept) == rounds[0]["succeeded"]["UL"] >= 1
+    for name in kept:
+        arrays = load_npz(tmp_path / "run" / "practice" / name)
+        assert arrays["P"].shape[1] == 8 and np.isfinite(arrays["P"]).all()
+    _, meta = load_ckpt(tmp_path / "run" / "checkpoint")
+    assert meta["practice"] == {"rounds": 1, "kept": kept}
+    brain_ = Brain.load(tmp_path / "run" / "checkpoint")[0]
+    assert any("practised after its training" in p
+               for p in resume_problems(meta, cfg, brain_, []))
