@@ -20,7 +20,7 @@ a later round. It is self-imitation learning (Oh, Guo, Singh & Lee 2018, "Self-i
 learning", ICML; docs/references.md), with the imitation as the start. The default placements
 lie halfway between the evaluation's (-2..+2 cm in 1 cm steps; `python -m mtrnn.workspace`:
 -3..+3 cm in 0.5 cm steps), so no practised placement is one the evaluation scores. Measured:
-docs/results.md, *Practice after imitation*.
+docs/results.md, *Since 2026-12-18: practice after imitation*.
 """
 
 from __future__ import annotations
