@@ -320,10 +320,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         brain, batch = build(demos, cfg.tpm, cfg.model, dtype)
         log(f"TPMs trained in {time.perf_counter() - t_tpm:.1f} s; {len(demos)} sequences, "
             f"actions {brain.actions}")
-    if cfg.loop.input_noise > 0:
-        batch = with_input_noise(batch, demos, brain.maps, cfg.loop.input_noise,
-                                 cfg.loop.input_variants, cfg.model.seed,
-                                 tuple(cfg.loop.input_noise_on))
+    batch = _noisy_input(cfg, batch, demos, brain)
     if ranks is not None:
         distributed.broadcast_([*brain.model.parameters(), batch.q, batch.mask,
                                 *([] if batch.inputs is None else [batch.inputs])])
@@ -438,6 +435,16 @@ def resume_problems(meta: dict, cfg: TrainApp, brain: Brain, demos) -> list[str]
     return p
 
 
+def _noisy_input(cfg: TrainApp, batch, demos, brain: Brain):
+    """`batch` with `loop.input_noise`'s noisy input variants where it is set
+    (`mtrnn.data.with_input_noise`), else as it is."""
+    if cfg.loop.input_noise <= 0:
+        return batch
+    return with_input_noise(batch, demos, brain.maps, cfg.loop.input_noise,
+                            cfg.loop.input_variants, cfg.model.seed,
+                            tuple(cfg.loop.input_noise_on))
+
+
 def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history: dict, log,
               writer) -> dict:
     """`cfg.practice.rounds` rounds of practice of `data.observe_only` (`mtrnn.practice`), each
@@ -451,11 +458,7 @@ def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history
 
     def train(kept):
         rows = demos + kept
-        batch = make_batch(rows, brain.maps, brain.actions)
-        if cfg.loop.input_noise > 0:
-            batch = with_input_noise(batch, rows, brain.maps, cfg.loop.input_noise,
-                                     cfg.loop.input_variants, cfg.model.seed,
-                                     tuple(cfg.loop.input_noise_on))
+        batch = _noisy_input(cfg, make_batch(rows, brain.maps, brain.actions), rows, brain)
         train_loop(brain, batch, optim, loop, backend=cfg.backend, device=device)
 
     kept, rounds = practise(brain, list(cfg.data.observe_only), pc, train, log, ev.noise,

@@ -164,8 +164,8 @@ def follow(env: Hoap3Env, P: np.ndarray, offset_cm: float = 0.0, seed: int | Non
 def _act(env: Hoap3Env, obs, predict, steps: int, lead: float) -> Execution:
     """Steps 1 .. steps-1 from observation `obs`: `predict(obs)` gives the next posture P_hat,
     the arm target is P_hat + lead (P_hat - measured P); the whole course is recorded and judged."""
-    P, P_hat, block, Vv, Vd, clean = [obs.P], [obs.P], [obs.block], [obs.Vv], [obs.Vd], \
-        [env.readings()]
+    P, P_hat, block, Vv, Vd = [obs.P], [obs.P], [obs.block], [obs.Vv], [obs.Vd]
+    P_clean, Vd_clean = map(list, zip(env.readings(), strict=True))
     for _ in range(steps - 1):
         p_hat = predict(obs)
         obs = env.step_scaled(target(p_hat, obs.P, lead))
@@ -174,11 +174,11 @@ def _act(env: Hoap3Env, obs, predict, steps: int, lead: float) -> Execution:
         block.append(obs.block)
         Vv.append(obs.Vv)
         Vd.append(obs.Vd)
-        clean.append(env.readings())
+        for rec, reading in zip((P_clean, Vd_clean), env.readings(), strict=True):
+            rec.append(reading)
     block = np.asarray(block)
     return Execution(judge(block), np.asarray(P), np.asarray(P_hat), block, np.asarray(Vv),
-                     np.asarray(Vd), np.asarray([c[0] for c in clean]),
-                     np.asarray([c[1] for c in clean]))
+                     np.asarray(Vd), np.asarray(P_clean), np.asarray(Vd_clean))
 
 
 def trial_seed(seed: int, k: int, offset_cm: float = 0.0) -> int:
@@ -225,11 +225,7 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
     intentions = {a: intentions[a] if a in (intentions or {}) else (brain.is_of(a),
                                                                      brain.lengths[a])
                   for a in actions}
-    args = (brain, intentions, noise, seed, feedback, lead, decode)
-    try:
-        labels = fork_map(_worker_run, jobs, workers, _worker_init, args)
-    finally:
-        _WORKER.clear()          # where the runs were made here
+    labels = run_trials(brain, jobs, intentions, noise, seed, feedback, lead, workers, decode)
     table = {}
     for a in actions:
         got = [lab for (b, _, _), lab in zip(jobs, labels, strict=True) if b == a]
@@ -237,25 +233,41 @@ def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), t
     return table
 
 
+def run_trials(brain: Brain, jobs: list[tuple[str, float, int]],
+               intentions: dict[str, tuple[torch.Tensor, int]], noise: float = NOISE,
+               seed: int = 0, feedback: tuple[float, float, float] = FEEDBACK,
+               lead: float = LEAD, workers: int | None = None, decode: str = DECODE,
+               record: bool = False) -> list:
+    """Each job (action, offset_cm, trial k) acted out from `intentions[action]` (IS
+    potentials, steps) with the noise seed `trial_seed(seed, k, offset_cm)`, shared out over
+    `workers` forked processes (default: one per available core); returns each run's outcome
+    label, or with `record` (label, its `Execution`), in the jobs' order."""
+    args = (brain, intentions, noise, seed, feedback, lead, decode, record)
+    try:
+        return fork_map(_worker_run, jobs, workers, _worker_init, args)
+    finally:
+        _WORKER.clear()          # where the runs were made here
+
+
 _WORKER: dict = {}
 
 
-def _worker_init(brain, intentions, noise, seed, feedback, lead, decode) -> None:
+def _worker_init(brain, intentions, noise, seed, feedback, lead, decode, record) -> None:
     if mp.parent_process() is not None:
         torch.set_num_threads(1)         # one core per worker, no thread pool across the fork
     _WORKER.update(brain=brain, intentions=intentions, seed=seed, feedback=feedback, lead=lead,
-                   decode=decode,
+                   decode=decode, record=record,
                    env=Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed)))
 
 
-def _worker_run(job) -> str:
+def _worker_run(job) -> str | tuple[str, Execution]:
     a, off, k = job
     w = _WORKER
     is_value, steps = w["intentions"][a]
     ex = execute(w["brain"], is_value, w["env"], off, steps=steps,
                  seed=trial_seed(w["seed"], k, off),
                  feedback=w["feedback"], lead=w["lead"], decode=w["decode"])
-    return ex.outcome.label
+    return (ex.outcome.label, ex) if w["record"] else ex.outcome.label
 
 
 def format_table(table: dict[str, dict]) -> str:

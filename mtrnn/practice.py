@@ -32,7 +32,6 @@ import numpy as np
 
 from mtrnn import execute as ex
 from mtrnn.brain import Brain
-from mtrnn.threads import fork_map
 from robots.demos import Demo
 from robots.env import OFFSET_CM, placement_problems
 
@@ -71,32 +70,19 @@ def practise_round(brain: Brain, actions: list[str], cfg: PracticeConfig, round_
     processes as `mtrnn.execute.success_table`'s are."""
     jobs = [(a, off, k) for a in actions for off in cfg.offsets for k in range(cfg.trials)]
     intentions = {a: (brain.is_of(a), brain.lengths[a]) for a in actions}
-    args = (brain, intentions, noise, cfg.seed + round_, tuple(feedback), lead, decode)
-    try:
-        runs = fork_map(_worker_run, jobs, workers, ex._worker_init, args)
-    finally:
-        ex._WORKER.clear()
+    runs = ex.run_trials(brain, jobs, intentions, noise, cfg.seed + round_, tuple(feedback),
+                         lead, workers, decode, record=True)
     out = []
-    for (a, off, k), (label, arrays) in zip(jobs, runs, strict=True):
+    for (a, off, k), (label, run) in zip(jobs, runs, strict=True):
         demo = None
         if label == a:
+            arrays = {"P": run.P_clean, "Vd": run.Vd_clean, "Vv": run.Vv, "block": run.block}
             demo = Demo(file=f"{a}_round{round_}_{off:+.2f}cm_{k}.npz", action=a, mode="self",
-                        offset_cm=float(off), view_deg=0.0, outcome_ok=True, arrays=arrays)
+                        offset_cm=float(off), view_deg=0.0, outcome_ok=True,
+                        arrays={n: v.astype(np.float32) for n, v in arrays.items()})
         out.append({"action": a, "offset_cm": float(off), "trial": k, "label": label,
                     "demo": demo})
     return out
-
-
-def _worker_run(job) -> tuple[str, dict[str, np.ndarray]]:
-    a, off, k = job
-    w = ex._WORKER
-    is_value, steps = w["intentions"][a]
-    run = ex.execute(w["brain"], is_value, w["env"], off, steps=steps,
-                     seed=ex.trial_seed(w["seed"], k, off), feedback=w["feedback"],
-                     lead=w["lead"], decode=w["decode"])
-    arrays = {"P": run.P_clean.astype(np.float32), "Vd": run.Vd_clean.astype(np.float32),
-              "Vv": run.Vv.astype(np.float32), "block": run.block.astype(np.float32)}
-    return run.outcome.label, arrays
 
 
 def keep_newest(kept: list[Demo], new: list[Demo], keep: int) -> list[Demo]:

@@ -338,5 +338,5 @@ class Hoap3Env:
     def observe(self) -> Observation:
         P, Vd = self.readings(noise=True)
         return Observation(P=P, Vd=Vd, Vv=CLASS_VALUES[self._classes].ravel(),
-                           block=self.block_pose(), classes=self._classes.copy(), t=float(self.data.time),
-                           own=self._own.copy())
+                           block=self.block_pose(), classes=self._classes.copy(),
+                           t=float(self.data.time), own=self._own.copy())
