@@ -462,10 +462,11 @@ def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history
         train_loop(brain, batch, optim, loop, backend=cfg.backend, device=device)
 
     kept, rounds = practise(brain, list(cfg.data.observe_only), pc, train, log, ev.noise,
-                            tuple(ev.feedback), ev.lead, ev.decode)
+                            tuple(ev.feedback), ev.lead, ev.decode, ev.is_map_n)
     for rep in rounds:
         for a, n in rep["succeeded"].items():
             writer.add_scalar(f"practice/{a}_success", n / rep["runs"][a], rep["round"] + 1)
+        writer.add_scalar("practice/is_map_x", rep["is_map_x"], rep["round"] + 1)
     folder = run_dir / "practice"
     folder.mkdir(parents=True, exist_ok=True)
     for d in kept:
@@ -476,7 +477,7 @@ def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history
                                               "history": history, "config": asdict(cfg),
                                               "practice": {"rounds": pc.rounds,
                                                            "kept": out["kept"]}})
-    log(f"practised {pc.rounds} rounds in {out['wall_s']:.1f} s; {len(kept)} runs kept "
+    log(f"practised {len(rounds)} rounds in {out['wall_s']:.1f} s; {len(kept)} runs kept "
         f"in {folder}")
     return out
 

@@ -1,26 +1,33 @@
 """Practice after imitation: the robot acts out what it learned only by watching, keeps the runs
 that worked as sequences of its own, and trains on them (not in Arie et al. 2011).
 
-Arie et al. (2011, Sec 3.2.2) end the imitation once the demonstrator's RL is learned; the
-robot then acts it out. Here it goes on practising, in rounds:
+Arie et al. (2011, Sec 3.2.2) end the imitation once the demonstrator's RL is learned; the robot
+then acts it out. Here it goes on practising, in rounds:
 
-1. it acts the action out in the simulator at `offsets` (placements of the block), `trials`
-   times each, with the evaluation's sensor and actuator noise but noise seeds of its own
-   (`seed`; the evaluation's are seed 0) and with the evaluation's acting rule;
-2. each run whose outcome is the action (judged by the world's own check,
-   `robots.outcome.judge`, as the evaluation's runs are) becomes one of its own (self-mode)
-   sequences: its arm and neck readings without the sensor noise (as the teacher's recordings
-   have them) and its retina; the newest `keep` per action and offset are kept;
-3. training continues for `epochs` on the imitation's sequences plus the kept ones, the IS
-   table frozen, so the map's rows stay where the imitation put them.
+1. it acts the action out in the simulator at `offsets` (placements of the block), `trials` times
+   each, with the evaluation's sensor and actuator noise but noise seeds of its own (`seed`; the
+   evaluation's are seed 0) and with the evaluation's acting rule;
+2. each run whose outcome is the action (judged by the world's own check, `robots.outcome.judge`,
+   as the evaluation's runs are) becomes one of its own (self-mode) sequences: its arm and neck
+   readings without the sensor noise (as the teacher's recordings have them) and its retina; the
+   newest `keep` per action and offset are kept;
+3. where no run of the action has been kept yet, the kept runs from placements at most
+   `transfer_cm` away are replayed there as arm courses, and a replay whose outcome is the
+   action is kept as a run of that placement (`transfer`);
+4. training continues for `epochs` on the imitation's sequences plus the kept ones, the IS table
+   frozen, so the map's rows stay where the imitation put them;
+5. the IS map is measured; a round that leaves more than `max_x` of it distorted is undone, and
+   the next round starts from before it with runs of its own (the map is the network's
+   repertoire: practising one action must not cost the others).
 
 Success spreads round by round from the placements where the imitation already works to their
-neighbours: a run that succeeded at one placement, taught back, makes the next one out work in
-a later round. It is self-imitation learning (Oh, Guo, Singh & Lee 2018, "Self-imitation
-learning", ICML; docs/references.md), with the imitation as the start. The default placements
-lie halfway between the evaluation's (-2..+2 cm in 1 cm steps; `python -m mtrnn.workspace`:
--3..+3 cm in 0.5 cm steps), so no practised placement is one the evaluation scores. Measured:
-docs/results.md, *Since 2026-12-18: practice after imitation*.
+neighbours: a run that succeeded at one placement, taught back, makes the next one out work in a
+later round; the replays carry it on where the network's own runs stall. It is self-imitation
+learning (Oh, Guo, Singh & Lee 2018, "Self-imitation learning", ICML; docs/references.md), with
+the imitation as the start. The default placements lie halfway between the evaluation's (-2..+2
+cm in 1 cm steps; `python -m mtrnn.workspace`: -3..+3 cm in 0.5 cm steps), so no practised
+placement is one the evaluation scores. Measured: docs/results.md, *Since 2026-12-18: practice
+after imitation* and *Replays and a map guard in the practice*.
 """
 
 from __future__ import annotations
@@ -32,8 +39,9 @@ import numpy as np
 
 from mtrnn import execute as ex
 from mtrnn.brain import Brain
+from mtrnn.threads import fork_map, torch_threads
 from robots.demos import Demo
-from robots.env import OFFSET_CM, placement_problems
+from robots.env import OFFSET_CM, EnvConfig, Hoap3Env, placement_problems
 
 
 @dataclass
@@ -45,6 +53,12 @@ class PracticeConfig:
     keep: int = 2             # successful runs kept per action and placement: the newest
     epochs: int = 250         # training after each round
     seed: int = 1             # the runs' noise seeds (the evaluation's: 0)
+    # a round whose training leaves more than this share of the IS map distorted (X) is
+    # undone (the next starts from before it); None: no such check
+    max_x: float | None = 0.05
+    # where no run has succeeded yet: replay the kept runs from placements this near (cm) as
+    # arm courses there (`transfer`); 0: no replays
+    transfer_cm: float = 0.5
 
     def validate(self, key: str = "practice") -> list[str]:
         p = []
@@ -56,6 +70,10 @@ class PracticeConfig:
         if self.seed < 1:
             p.append(f"{key}.seed must be >= 1 (seed 0 is the evaluation's noise), got "
                      f"{self.seed}")
+        if self.max_x is not None and not 0 <= self.max_x <= 1:
+            p.append(f"{key}.max_x must be in [0, 1] or null, got {self.max_x}")
+        if not 0 <= self.transfer_cm <= 6:
+            p.append(f"{key}.transfer_cm must be in 0..6, got {self.transfer_cm}")
         if not self.offsets:
             p.append(f"{key}.offsets is empty")
         return p + placement_problems(f"{key}.offsets", self.offsets, OFFSET_CM)
@@ -76,13 +94,67 @@ def practise_round(brain: Brain, actions: list[str], cfg: PracticeConfig, round_
     for (a, off, k), (label, run) in zip(jobs, runs, strict=True):
         demo = None
         if label == a:
-            arrays = {"P": run.P_clean, "Vd": run.Vd_clean, "Vv": run.Vv, "block": run.block}
-            demo = Demo(file=f"{a}_round{round_}_{off:+.2f}cm_{k}.npz", action=a, mode="self",
-                        offset_cm=float(off), view_deg=0.0, outcome_ok=True,
-                        arrays={n: v.astype(np.float32) for n, v in arrays.items()})
+            demo = _own(run, f"{a}_round{round_}_{off:+.2f}cm_{k}.npz", a, off)
         out.append({"action": a, "offset_cm": float(off), "trial": k, "label": label,
                     "demo": demo})
     return out
+
+
+def _own(run: ex.Execution, file: str, action: str, offset_cm: float) -> Demo:
+    """A run as one of the robot's own self-mode sequences: its readings without the sensor
+    noise, as the teacher's recordings have them."""
+    arrays = {"P": run.P_clean, "Vd": run.Vd_clean, "Vv": run.Vv, "block": run.block}
+    return Demo(file=file, action=action, mode="self", offset_cm=float(offset_cm), view_deg=0.0,
+                outcome_ok=True, arrays={n: v.astype(np.float32) for n, v in arrays.items()})
+
+
+def transfer(kept: list[Demo], actions: list[str], cfg: PracticeConfig, round_: int,
+             noise: float = ex.NOISE, lead: float = ex.LEAD,
+             workers: int | None = None) -> list[dict]:
+    """At each placement where no run of an action has been kept yet, replay up to
+    `cfg.trials` kept runs of it from placements at most `cfg.transfer_cm` away (the nearest,
+    then the newest first) as arm courses (`mtrnn.execute.follow`: the network is not asked),
+    with the block there: a course that worked 0.5 cm away often works here too (measured:
+    docs/results.md), and once taught back the network's own runs here can succeed in a later
+    round, so success spreads past where the network's runs alone stall. [{"action",
+    "offset_cm", "from_cm", "label", "demo" (a `Demo` at this placement where the outcome is
+    the action, else None)}]. The noise seeds are the round's, after its own runs'."""
+    jobs = []
+    for a in actions:
+        mine = [d for d in kept if d.action == a]
+        reached = {d.offset_cm for d in mine}
+        for off in cfg.offsets:
+            if off in reached:
+                continue
+            near = [d for d in reversed(mine) if abs(d.offset_cm - off) <= cfg.transfer_cm + 1e-9]
+            near.sort(key=lambda d: abs(d.offset_cm - off))   # stable: the newest first
+            jobs += [(a, float(off), cfg.trials + k, d) for k, d in enumerate(near[:cfg.trials])]
+    try:
+        runs = fork_map(_replay, jobs, workers, _replay_init, (noise, cfg.seed + round_, lead))
+    finally:
+        _REPLAY.clear()          # where the replays were made here
+    out = []
+    for (a, off, k, src), run in zip(jobs, runs, strict=True):
+        ok = run.outcome.label == a
+        out.append({"action": a, "offset_cm": off, "from_cm": src.offset_cm,
+                    "label": run.outcome.label,
+                    "demo": _own(run, f"{a}_round{round_}_{off:+.2f}cm_from{src.offset_cm:+.2f}"
+                                      f"cm_{k}.npz", a, off) if ok else None})
+    return out
+
+
+_REPLAY: dict = {}
+
+
+def _replay_init(noise: float, seed: int, lead: float) -> None:
+    _REPLAY.update(seed=seed, lead=lead,
+                   env=Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed)))
+
+
+def _replay(job) -> ex.Execution:
+    a, off, k, src = job
+    w = _REPLAY
+    return ex.follow(w["env"], src.P, off, ex.trial_seed(w["seed"], k, off), w["lead"])
 
 
 def keep_newest(kept: list[Demo], new: list[Demo], keep: int) -> list[Demo]:
@@ -98,30 +170,63 @@ def keep_newest(kept: list[Demo], new: list[Demo], keep: int) -> list[Demo]:
 
 def practise(brain: Brain, actions: list[str], cfg: PracticeConfig, train, log=print,
              noise: float = ex.NOISE, feedback=ex.FEEDBACK, lead: float = ex.LEAD,
-             decode: str = ex.DECODE) -> tuple[list[Demo], list[dict]]:
+             decode: str = ex.DECODE, map_n: int = 21) -> tuple[list[Demo], list[dict]]:
     """`cfg.rounds` rounds of practice of `actions` (see the module docstring); `train(kept)`
     continues the training with the kept runs added to the sequences it already has (the
-    caller's: `apps.train`). Returns the kept runs and one report per round."""
+    caller's: `apps.train`). After each round's training the share of the `map_n` x `map_n`
+    IS map left distorted is measured (`is_map_x`); where a round takes it over `cfg.max_x`
+    (or, already over before the practice, higher still), the round is undone: the next one
+    starts from the parameters and kept runs as they were before it. Returns the kept runs and
+    one report per round."""
+    from mtrnn.ismap import is_map
+
+    def share_x() -> float:
+        with torch_threads(1):       # as the evaluation's map (apps.train.evaluate)
+            return is_map(brain, map_n)["share"]["X"]
+
+    bound = None if cfg.max_x is None else max(cfg.max_x, share_x())
     kept: list[Demo] = []
     report = []
     for r in range(cfg.rounds):
         t0 = time.perf_counter()
         runs = practise_round(brain, actions, cfg, r, noise, feedback, lead, decode)
+        before = (kept, {k: v.clone() for k, v in brain.model.state_dict().items()})
         kept = keep_newest(kept, [x["demo"] for x in runs if x["demo"] is not None], cfg.keep)
-        rep = {"round": r, "runs": {}, "succeeded": {}, "at_cm": {}, "kept": len(kept)}
+        replays = transfer(kept, actions, cfg, r, noise, lead) if cfg.transfer_cm > 0 else []
+        kept = keep_newest(kept, [x["demo"] for x in replays if x["demo"] is not None],
+                           cfg.keep)
+        rep = {"round": r, "runs": {}, "succeeded": {}, "at_cm": {}, "replays": {},
+               "replays_succeeded": {}, "replayed_at_cm": {}, "kept": len(kept)}
         for a in actions:
-            mine = [x for x in runs if x["action"] == a]
-            ok = [x["offset_cm"] for x in mine if x["demo"] is not None]
-            rep["runs"][a], rep["succeeded"][a] = len(mine), len(ok)
-            rep["at_cm"][a] = sorted(set(ok))
+            rep["runs"][a], rep["succeeded"][a], rep["at_cm"][a] = _tally(runs, a)
+            rep["replays"][a], rep["replays_succeeded"][a], rep["replayed_at_cm"][a] = \
+                _tally(replays, a)
         log(f"practice round {r + 1}/{cfg.rounds}: " + ", ".join(
             f"{a} {rep['succeeded'][a]}/{rep['runs'][a]} (at {_cm(rep['at_cm'][a])})"
+            + (f", replayed {rep['replays_succeeded'][a]}/{rep['replays'][a]} (at "
+               f"{_cm(rep['replayed_at_cm'][a])})" if replays else "")
             for a in actions) + f"; training on {len(kept)} kept runs")
         if kept:
             train(kept)
+        rep["is_map_x"] = share_x()
+        rep["undone"] = bound is not None and rep["is_map_x"] > bound
         rep["wall_s"] = time.perf_counter() - t0
         report.append(rep)
+        if rep["undone"]:
+            kept = before[0]
+            brain.model.load_state_dict(before[1])
+            rep["kept"] = len(kept)
+            log(f"practice round {r + 1} undone: {100 * rep['is_map_x']:.1f} % of the IS map "
+                f"distorted, over {100 * bound:g} % (practice.max_x); the next round starts "
+                f"from before it")
     return kept, report
+
+
+def _tally(runs: list[dict], action: str) -> tuple[int, int, list[float]]:
+    """Of `action`'s runs: how many, how many succeeded, and where (cm)."""
+    mine = [x for x in runs if x["action"] == action]
+    ok = [x["offset_cm"] for x in mine if x["demo"] is not None]
+    return len(mine), len(ok), sorted(set(ok))
 
 
 def _cm(offsets: list[float]) -> str:

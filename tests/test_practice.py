@@ -7,12 +7,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 
 from apps.train import DataConfig, EvalConfig, TrainApp, resume_problems, run, validate
 from mtrnn.brain import Brain
 from mtrnn.checkpoint import load as load_ckpt
 from mtrnn.execute import execute
-from mtrnn.practice import PracticeConfig, keep_newest, practise
+from mtrnn.practice import PracticeConfig, keep_newest, practise, practise_round, transfer
 from mtrnn.trainer import LoopConfig, OptimConfig
 from robots.demos import Demo, load_npz
 from robots.env import EnvConfig, Hoap3Env
@@ -110,3 +111,45 @@ def test_an_imitation_run_with_practice_keeps_its_runs(tmp_path):
     brain_ = Brain.load(tmp_path / "run" / "checkpoint")[0]
     assert any("practised after its training" in p
                for p in resume_problems(meta, cfg, brain_, []))
+
+
+def test_a_kept_run_is_replayed_where_no_run_has_succeeded_yet(brain):
+    """`transfer` replays a kept run's arm course only at the placements that have no kept run
+    and lie within `transfer_cm` of it; what it records is a run of its own there (the block
+    starts at the new placement), kept as the action's where its outcome is the action."""
+    cfg = PracticeConfig(offsets=[0.25], trials=1)
+    kept = [x["demo"] for x in practise_round(brain, ["UL"], cfg, 0) if x["demo"]]
+    assert len(kept) == 1                                      # the shipped UL at +0.25 cm
+    cfg = PracticeConfig(offsets=[-0.75, 0.25, 0.75, 2.25], trials=2, transfer_cm=0.5)
+    out = transfer(kept, ["UL"], cfg, 0)
+    assert [(x["offset_cm"], x["from_cm"]) for x in out] == [(0.75, 0.25)]
+    src, x = kept[0], out[0]
+    assert x["label"] == "UL"                                  # the course works 0.5 cm away
+    d = x["demo"]
+    assert (d.action, d.mode, d.offset_cm) == ("UL", "self", 0.75)
+    assert d.file == "UL_round0_+0.75cm_from+0.25cm_2.npz"
+    np.testing.assert_allclose(d.arrays["block"][0, 1] - src.arrays["block"][0, 1], 0.005,
+                               atol=1e-4)
+    np.testing.assert_allclose(d.arrays["P"], src.arrays["P"], atol=0.05)   # the same course
+    assert not np.array_equal(d.arrays["P"], src.arrays["P"])               # ... run anew
+    assert transfer(kept, ["UL"], PracticeConfig(offsets=[0.75], transfer_cm=0.25), 0) == []
+
+
+def test_a_round_that_distorts_the_is_map_is_undone(brain):
+    """With `max_x`, a round whose training leaves more of the IS map distorted than that is
+    undone: the next round starts from the model's parameters and the kept runs as they were
+    before it, and so does whoever gets the model after the last."""
+    brain = Brain.load(REGRESSION / "checkpoint")[0]                 # this test's own copy
+    before = {k: v.clone() for k, v in brain.model.state_dict().items()}
+
+    def scramble(kept):                  # a training that wrecks the slow context's dynamics
+        with torch.no_grad():
+            brain.model.W_cc.mul_(-3.0)
+
+    cfg = PracticeConfig(rounds=2, offsets=[0.25], trials=1, max_x=0.05)
+    kept, report = practise(brain, ["UL"], cfg, scramble, log=lambda *_: None, map_n=5)
+    assert len(report) == 2 and kept == []
+    for rep in report:              # round 2 acts from the restored model: UL works again
+        assert rep["undone"] and rep["is_map_x"] > 0.05 and rep["succeeded"]["UL"] == 1
+    for k, v in brain.model.state_dict().items():
+        torch.testing.assert_close(v, before[k], rtol=0, atol=0)
