@@ -242,9 +242,23 @@ def run_trials(brain: Brain, jobs: list[tuple[str, float, int]],
     potentials, steps) with the noise seed `trial_seed(seed, k, offset_cm)`, shared out over
     `workers` forked processes (default: one per available core); returns each run's outcome
     label, or with `record` (label, its `Execution`), in the jobs' order."""
-    args = (brain, intentions, noise, seed, feedback, lead, decode, record)
+    extra = {"brain": brain, "intentions": intentions, "feedback": feedback, "decode": decode,
+             "record": record}
+    return _pooled(_worker_run, jobs, workers, noise, seed, lead, extra)
+
+
+def follow_trials(jobs: list[tuple[np.ndarray, float, int]], noise: float = NOISE,
+                  seed: int = 0, lead: float = LEAD,
+                  workers: int | None = None) -> list[Execution]:
+    """Each job (a course of scaled postures P (T, 8), offset_cm, trial k) acted out by
+    `follow` with the noise seed `trial_seed(seed, k, offset_cm)`, shared out over `workers`
+    forked processes as `run_trials`' are; the runs in the jobs' order."""
+    return _pooled(_worker_follow, jobs, workers, noise, seed, lead, {})
+
+
+def _pooled(fn, jobs, workers, noise: float, seed: int, lead: float, extra: dict) -> list:
     try:
-        return fork_map(_worker_run, jobs, workers, _worker_init, args)
+        return fork_map(fn, jobs, workers, _worker_init, (noise, seed, lead, extra))
     finally:
         _WORKER.clear()          # where the runs were made here
 
@@ -252,11 +266,10 @@ def run_trials(brain: Brain, jobs: list[tuple[str, float, int]],
 _WORKER: dict = {}
 
 
-def _worker_init(brain, intentions, noise, seed, feedback, lead, decode, record) -> None:
+def _worker_init(noise: float, seed: int, lead: float, extra: dict) -> None:
     if mp.parent_process() is not None:
         torch.set_num_threads(1)         # one core per worker, no thread pool across the fork
-    _WORKER.update(brain=brain, intentions=intentions, seed=seed, feedback=feedback, lead=lead,
-                   decode=decode, record=record,
+    _WORKER.update(extra, seed=seed, lead=lead,
                    env=Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed)))
 
 
@@ -268,6 +281,12 @@ def _worker_run(job) -> str | tuple[str, Execution]:
                  seed=trial_seed(w["seed"], k, off),
                  feedback=w["feedback"], lead=w["lead"], decode=w["decode"])
     return (ex.outcome.label, ex) if w["record"] else ex.outcome.label
+
+
+def _worker_follow(job) -> Execution:
+    P, off, k = job
+    w = _WORKER
+    return follow(w["env"], P, off, trial_seed(w["seed"], k, off), w["lead"])
 
 
 def format_table(table: dict[str, dict]) -> str:

@@ -39,9 +39,9 @@ import numpy as np
 
 from mtrnn import execute as ex
 from mtrnn.brain import Brain
-from mtrnn.threads import fork_map, torch_threads
+from mtrnn.threads import torch_threads
 from robots.demos import Demo
-from robots.env import OFFSET_CM, EnvConfig, Hoap3Env, placement_problems
+from robots.env import OFFSET_CM, placement_problems
 
 
 @dataclass
@@ -129,10 +129,8 @@ def transfer(kept: list[Demo], actions: list[str], cfg: PracticeConfig, round_: 
             near = [d for d in reversed(mine) if abs(d.offset_cm - off) <= cfg.transfer_cm + 1e-9]
             near.sort(key=lambda d: abs(d.offset_cm - off))   # stable: the newest first
             jobs += [(a, float(off), cfg.trials + k, d) for k, d in enumerate(near[:cfg.trials])]
-    try:
-        runs = fork_map(_replay, jobs, workers, _replay_init, (noise, cfg.seed + round_, lead))
-    finally:
-        _REPLAY.clear()          # where the replays were made here
+    runs = ex.follow_trials([(d.P, off, k) for _, off, k, d in jobs], noise,
+                            cfg.seed + round_, lead, workers)
     out = []
     for (a, off, k, src), run in zip(jobs, runs, strict=True):
         ok = run.outcome.label == a
@@ -141,20 +139,6 @@ def transfer(kept: list[Demo], actions: list[str], cfg: PracticeConfig, round_: 
                     "demo": _own(run, f"{a}_round{round_}_{off:+.2f}cm_from{src.offset_cm:+.2f}"
                                       f"cm_{k}.npz", a, off) if ok else None})
     return out
-
-
-_REPLAY: dict = {}
-
-
-def _replay_init(noise: float, seed: int, lead: float) -> None:
-    _REPLAY.update(seed=seed, lead=lead,
-                   env=Hoap3Env(EnvConfig(obs_noise=noise, act_noise=noise, seed=seed)))
-
-
-def _replay(job) -> ex.Execution:
-    a, off, k, src = job
-    w = _REPLAY
-    return ex.follow(w["env"], src.P, off, ex.trial_seed(w["seed"], k, off), w["lead"])
 
 
 def keep_newest(kept: list[Demo], new: list[Demo], keep: int) -> list[Demo]:
