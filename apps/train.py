@@ -453,13 +453,13 @@ def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history
     model. Returns summary.json's `practice`."""
     pc, ev = cfg.practice, cfg.eval
     optim = replace(cfg.optim, is_lr_scale=0.0)
-    loop = replace(cfg.loop, epochs=pc.epochs, stop_at_target=False)
     t0 = time.perf_counter()
 
-    def train(kept):
+    def train(kept, epochs):
         rows = demos + kept
         batch = _noisy_input(cfg, make_batch(rows, brain.maps, brain.actions), rows, brain)
-        train_loop(brain, batch, optim, loop, backend=cfg.backend, device=device)
+        train_loop(brain, batch, optim, replace(cfg.loop, epochs=epochs, stop_at_target=False),
+                   backend=cfg.backend, device=device)
 
     kept, rounds = practise(brain, list(cfg.data.observe_only), pc, train, log, ev.noise,
                             tuple(ev.feedback), ev.lead, ev.decode, ev.is_map_n)

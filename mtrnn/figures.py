@@ -78,10 +78,19 @@ def retina_strip(imagined: np.ndarray, real: np.ndarray, every: int = 15) -> np.
 
 def log_figure(writer, tag: str, fig, run_dir, step: int = 0) -> None:
     """Write a figure to TensorBoard (at `step`) and as run_dir/figures/<tag>.png (for people
-    without TB)."""
+    without TB), both from one rendering (`add_figure` would draw it again: ~0.6 s for the
+    21x21 IS map's labels); the figure is closed."""
     from pathlib import Path
+
+    import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     out = Path(run_dir) / "figures" / (tag.replace("/", "_") + ".png")
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110)
-    writer.add_figure(tag, fig, step)
+    fig.set_dpi(110)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    rgb = np.asarray(canvas.buffer_rgba())[..., :3].copy()
+    plt.imsave(out, rgb)
+    writer.add_image(tag, rgb, step, dataformats="HWC")
+    plt.close(fig)

@@ -16,8 +16,10 @@ then acts it out. Here it goes on practising, in rounds:
    action is kept as a run of that placement (`transfer`);
 4. training continues for `epochs` on the imitation's sequences plus the kept ones, the IS table
    frozen, so the map's rows stay where the imitation put them;
-5. the IS map is measured; a round that leaves more than `max_x` of it distorted is undone, and
-   the next round starts from before it with runs of its own (the map is the network's
+5. the IS map is measured; a round that leaves more than `max_x` of it distorted is trained
+   again from before it with half the epochs, and half again down to `min_epochs` (the same
+   runs, taught more gently, move the map less); where even that leaves it over, the round is
+   undone and the next starts from before it with runs of its own (the map is the network's
    repertoire: practising one action must not cost the others).
 
 Success spreads round by round from the placements where the imitation already works to their
@@ -59,12 +61,15 @@ class PracticeConfig:
     # where no run has succeeded yet: replay the kept runs from placements this near (cm) as
     # arm courses there (`transfer`); 0: no replays
     transfer_cm: float = 0.5
+    # a round over max_x is trained again from before it with half the epochs, and half again,
+    # down to this many, before it is undone; >= epochs: undone at once
+    min_epochs: int = 60
 
     def validate(self, key: str = "practice") -> list[str]:
         p = []
         if not 0 <= self.rounds <= 100:
             p.append(f"{key}.rounds must be in 0..100, got {self.rounds}")
-        for name in ("trials", "keep", "epochs"):
+        for name in ("trials", "keep", "epochs", "min_epochs"):
             if getattr(self, name) < 1:
                 p.append(f"{key}.{name} must be >= 1, got {getattr(self, name)}")
         if self.seed < 1:
@@ -155,13 +160,14 @@ def keep_newest(kept: list[Demo], new: list[Demo], keep: int) -> list[Demo]:
 def practise(brain: Brain, actions: list[str], cfg: PracticeConfig, train, log=print,
              noise: float = ex.NOISE, feedback=ex.FEEDBACK, lead: float = ex.LEAD,
              decode: str = ex.DECODE, map_n: int = 21) -> tuple[list[Demo], list[dict]]:
-    """`cfg.rounds` rounds of practice of `actions` (see the module docstring); `train(kept)`
-    continues the training with the kept runs added to the sequences it already has (the
-    caller's: `apps.train`). After each round's training the share of the `map_n` x `map_n`
-    IS map left distorted is measured (`is_map_x`); where a round takes it over `cfg.max_x`
-    (or, already over before the practice, higher still), the round is undone: the next one
-    starts from the parameters and kept runs as they were before it. Returns the kept runs and
-    one report per round."""
+    """`cfg.rounds` rounds of practice of `actions` (see the module docstring); `train(kept,
+    epochs)` continues the training for `epochs` with the kept runs added to the sequences it
+    already has (the caller's: `apps.train`). After each round's training the share of the
+    `map_n` x `map_n` IS map left distorted is measured (`is_map_x`); where a round takes it
+    over `cfg.max_x` (or, already over before the practice, higher still), it is trained again
+    from before it with half the epochs, down to `cfg.min_epochs` (the report's `epochs`: the
+    last tried), and where still over it is undone: the next one starts from the parameters
+    and kept runs as they were before it. Returns the kept runs and one report per round."""
     from mtrnn.ismap import is_map
 
     def share_x() -> float:
@@ -190,9 +196,21 @@ def practise(brain: Brain, actions: list[str], cfg: PracticeConfig, train, log=p
             + (f", replayed {rep['replays_succeeded'][a]}/{rep['replays'][a]} (at "
                f"{_cm(rep['replayed_at_cm'][a])})" if replays else "")
             for a in actions) + f"; training on {len(kept)} kept runs")
+        epochs = cfg.epochs
         if kept:
-            train(kept)
+            train(kept, epochs)
         rep["is_map_x"] = share_x()
+        while bound is not None and kept and rep["is_map_x"] > bound \
+                and epochs // 2 >= cfg.min_epochs:
+            # gentler: the same runs taught with fewer epochs move the map less
+            epochs //= 2
+            log(f"practice round {r + 1}: {100 * rep['is_map_x']:.1f} % of the IS map "
+                f"distorted, over {100 * bound:g} % (practice.max_x); trained again from "
+                f"before it with {epochs} epochs")
+            brain.model.load_state_dict(before[1])
+            train(kept, epochs)
+            rep["is_map_x"] = share_x()
+        rep["epochs"] = epochs if kept else 0
         rep["undone"] = bound is not None and rep["is_map_x"] > bound
         rep["wall_s"] = time.perf_counter() - t0
         report.append(rep)

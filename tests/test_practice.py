@@ -60,7 +60,7 @@ def test_practice_rounds_train_on_the_successful_runs(brain):
     their placement; the training gets the kept ones after every round."""
     got = []
     cfg = PracticeConfig(rounds=2, offsets=[-0.25, 0.25], trials=1, keep=1, epochs=1)
-    kept, report = practise(brain, ["UL"], cfg, lambda k: got.append(list(k)),
+    kept, report = practise(brain, ["UL"], cfg, lambda k, e: got.append(list(k)),
                             log=lambda *_: None)
     assert [r["runs"]["UL"] for r in report] == [2, 2]
     assert all(r["succeeded"]["UL"] >= 1 for r in report)     # the shipped UL at +-0.25 cm
@@ -142,7 +142,10 @@ def test_a_round_that_distorts_the_is_map_is_undone(brain):
     brain = Brain.load(REGRESSION / "checkpoint")[0]                 # this test's own copy
     before = {k: v.clone() for k, v in brain.model.state_dict().items()}
 
-    def scramble(kept):                  # a training that wrecks the slow context's dynamics
+    asked = []
+
+    def scramble(kept, epochs):          # a training that wrecks the slow context's dynamics
+        asked.append(epochs)
         with torch.no_grad():
             brain.model.W_cc.mul_(-3.0)
 
@@ -151,5 +154,31 @@ def test_a_round_that_distorts_the_is_map_is_undone(brain):
     assert len(report) == 2 and kept == []
     for rep in report:              # round 2 acts from the restored model: UL works again
         assert rep["undone"] and rep["is_map_x"] > 0.05 and rep["succeeded"]["UL"] == 1
+    assert asked == [250, 125, 62] * 2      # each tried gentler, down to min_epochs (60)
     for k, v in brain.model.state_dict().items():
         torch.testing.assert_close(v, before[k], rtol=0, atol=0)
+
+
+def test_a_round_over_the_map_bound_is_kept_where_fewer_epochs_stay_within_it(brain):
+    """A round whose training distorts the map over `max_x` is trained again from before it
+    with half the epochs, and half again down to `min_epochs`; the first that stays within the
+    bound is kept, and the report says with how many epochs."""
+    brain = Brain.load(REGRESSION / "checkpoint")[0]
+    before = {k: v.clone() for k, v in brain.model.state_dict().items()}
+    asked = []
+
+    def harsh_when_long(kept, epochs):   # long trainings wreck the map, short ones nudge it
+        asked.append(epochs)
+        with torch.no_grad():
+            brain.model.W_cc.mul_(-3.0 if epochs > 100 else 1.001)
+
+    cfg = PracticeConfig(rounds=1, offsets=[0.25], trials=1, max_x=0.05, min_epochs=60)
+    kept, report = practise(brain, ["UL"], cfg, harsh_when_long, log=lambda *_: None, map_n=5)
+    assert asked == [250, 125, 62]
+    assert report[0]["epochs"] == 62 and not report[0]["undone"] and len(kept) == 1
+    torch.testing.assert_close(brain.model.W_cc, before["W_cc"] * 1.001)   # from before it
+    asked.clear()
+    brain.model.load_state_dict(before)
+    cfg = PracticeConfig(rounds=1, offsets=[0.25], trials=1, max_x=0.05, min_epochs=250)
+    _, report = practise(brain, ["UL"], cfg, harsh_when_long, log=lambda *_: None, map_n=5)
+    assert asked == [250] and report[0]["undone"]            # min_epochs = epochs: no retry

@@ -17,8 +17,8 @@ loop:
 # then the robot practises RL: it acts it out at placements halfway between the evaluation's,
 # keeps the runs that worked as its own sequences and trains on them, 4 rounds (not in the
 # paper; mtrnn/practice.py, docs/mtrnn.md *Practice*). Where none has worked yet it replays
-# those from 0.5 cm away (practice.transfer_cm), and it undoes a round that leaves over 5 % of
-# the IS map distorted (practice.max_x)
+# those from 0.5 cm away (practice.transfer_cm), and a round that leaves over 5 % of the IS
+# map distorted (practice.max_x) is trained again with half the epochs, then undone
 practice:
   rounds: 4
 # the optimizer's continuation rate (conf/optim/*.yaml; Adam 0.0005, a gentle continuation);
