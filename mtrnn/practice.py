@@ -44,6 +44,7 @@ from mtrnn.brain import Brain
 from mtrnn.threads import torch_threads
 from robots.demos import Demo
 from robots.env import OFFSET_CM, placement_problems
+from robots.outcome import Outcome, OutcomeConfig
 
 
 @dataclass
@@ -64,6 +65,10 @@ class PracticeConfig:
     # a round over max_x is trained again from before it with half the epochs, and half again,
     # down to this many, before it is undone; >= epochs: undone at once
     min_epochs: int = 60
+    # a success is kept only with this margin (cm) over the world's check of each half
+    # (`clear`); 0: every success (measured at 0.3: docs/results.md, *A margin on the kept
+    # runs*)
+    margin_cm: float = 0.0
 
     def validate(self, key: str = "practice") -> list[str]:
         p = []
@@ -77,6 +82,8 @@ class PracticeConfig:
                      f"{self.seed}")
         if self.max_x is not None and not 0 <= self.max_x <= 1:
             p.append(f"{key}.max_x must be in [0, 1] or null, got {self.max_x}")
+        if not 0 <= self.margin_cm <= 5:
+            p.append(f"{key}.margin_cm must be in 0..5, got {self.margin_cm}")
         if not 0 <= self.transfer_cm <= 6:
             p.append(f"{key}.transfer_cm must be in 0..6, got {self.transfer_cm}")
         if not self.offsets:
@@ -98,11 +105,25 @@ def practise_round(brain: Brain, actions: list[str], cfg: PracticeConfig, round_
     out = []
     for (a, off, k), (label, run) in zip(jobs, runs, strict=True):
         demo = None
-        if label == a:
+        if label == a and clear(run.outcome, cfg.margin_cm):
             demo = _own(run, f"{a}_round{round_}_{off:+.2f}cm_{k}.npz", a, off)
         out.append({"action": a, "offset_cm": float(off), "trial": k, "label": label,
                     "demo": demo})
     return out
+
+
+def clear(outcome: Outcome, margin_cm: float, cfg: OutcomeConfig | None = None) -> bool:
+    """Whether each half of a successful run passed the world's check (`robots.outcome.judge`)
+    by `margin_cm`: R's carry, U's lift and L's final place by that much beyond the thresholds
+    (K, a tilt, has none); margin 0 is the check itself. With a margin a run that only just
+    succeeded is not taught back: taught, its course becomes the network's and the next
+    round's runs succeed by less again, which on one seed ratchets R's carry down to the
+    check's 1.5 cm (docs/results.md, *A margin on the kept runs*)."""
+    m, cfg = margin_cm / 100, cfg or OutcomeConfig()
+    need = {"R": outcome.max_right_m >= cfg.right_m + m,
+            "U": outcome.max_lift_m >= cfg.lift_m + m,
+            "L": outcome.final_y >= cfg.left_y + m, "K": True}
+    return need.get(outcome.first, False) and need.get(outcome.second, False)
 
 
 def _own(run: ex.Execution, file: str, action: str, offset_cm: float) -> Demo:
@@ -138,7 +159,7 @@ def transfer(kept: list[Demo], actions: list[str], cfg: PracticeConfig, round_: 
                             cfg.seed + round_, lead, workers)
     out = []
     for (a, off, k, src), run in zip(jobs, runs, strict=True):
-        ok = run.outcome.label == a
+        ok = run.outcome.label == a and clear(run.outcome, cfg.margin_cm)
         out.append({"action": a, "offset_cm": off, "from_cm": src.offset_cm,
                     "label": run.outcome.label,
                     "demo": _own(run, f"{a}_round{round_}_{off:+.2f}cm_from{src.offset_cm:+.2f}"

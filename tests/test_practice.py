@@ -13,10 +13,11 @@ from apps.train import DataConfig, EvalConfig, TrainApp, resume_problems, run, v
 from mtrnn.brain import Brain
 from mtrnn.checkpoint import load as load_ckpt
 from mtrnn.execute import execute
-from mtrnn.practice import PracticeConfig, keep_newest, practise, practise_round, transfer
+from mtrnn.practice import PracticeConfig, clear, keep_newest, practise, practise_round, transfer
 from mtrnn.trainer import LoopConfig, OptimConfig
 from robots.demos import Demo, load_npz
 from robots.env import EnvConfig, Hoap3Env
+from robots.outcome import Outcome
 
 ROOT = Path(__file__).resolve().parent.parent
 REGRESSION = ROOT / "tests" / "data" / "regression"
@@ -182,3 +183,17 @@ def test_a_round_over_the_map_bound_is_kept_where_fewer_epochs_stay_within_it(br
     cfg = PracticeConfig(rounds=1, offsets=[0.25], trials=1, max_x=0.05, min_epochs=250)
     _, report = practise(brain, ["UL"], cfg, harsh_when_long, log=lambda *_: None, map_n=5)
     assert asked == [250] and report[0]["undone"]            # min_epochs = epochs: no retry
+
+
+def test_a_success_is_kept_only_with_a_margin_over_the_worlds_check():
+    """`clear`: each half passed the check by the margin (R's carry over 1.5 cm, U's lift over
+    3 cm, L's final place over y = 5 cm); K has none; margin 0 takes every success."""
+    def rl(carry_cm, y_cm):
+        return Outcome("RL", "R", "L", carry_cm / 100, 0.0, 0.0, y_cm / 100)
+
+    assert clear(rl(1.81, 5.31), 0.3)
+    assert not clear(rl(1.79, 6.5), 0.3)          # R only just: its carry would be taught
+    assert not clear(rl(2.5, 5.29), 0.3)          # L only just
+    assert clear(rl(1.51, 5.01), 0.0)
+    assert clear(Outcome("UK", "U", "K", 0.0, 0.0331, 80.0, 0.0), 0.3)
+    assert not clear(Outcome("UK", "U", "K", 0.0, 0.0329, 80.0, 0.0), 0.3)
