@@ -44,7 +44,7 @@ from mtrnn.brain import Brain
 from mtrnn.threads import torch_threads
 from robots.demos import Demo
 from robots.env import OFFSET_CM, placement_problems
-from robots.outcome import Outcome, OutcomeConfig
+from robots.outcome import Outcome, clears
 
 
 @dataclass
@@ -112,18 +112,13 @@ def practise_round(brain: Brain, actions: list[str], cfg: PracticeConfig, round_
     return out
 
 
-def clear(outcome: Outcome, margin_cm: float, cfg: OutcomeConfig | None = None) -> bool:
-    """Whether each half of a successful run passed the world's check (`robots.outcome.judge`)
-    by `margin_cm`: R's carry, U's lift and L's final place by that much beyond the thresholds
-    (K, a tilt, has none); margin 0 is the check itself. With a margin a run that only just
-    succeeded is not taught back: taught, its course becomes the network's and the next
-    round's runs succeed by less again, which on one seed ratchets R's carry down to the
-    check's 1.5 cm (docs/results.md, *A margin on the kept runs*)."""
-    m, cfg = margin_cm / 100, cfg or OutcomeConfig()
-    need = {"R": outcome.max_right_m >= cfg.right_m + m,
-            "U": outcome.max_lift_m >= cfg.lift_m + m,
-            "L": outcome.final_y >= cfg.left_y + m, "K": True}
-    return need.get(outcome.first, False) and need.get(outcome.second, False)
+def clear(outcome: Outcome, margin_cm: float) -> bool:
+    """Whether a successful run passed the world's check by `margin_cm` on each half
+    (`robots.outcome.clears`). With a margin a run that only just succeeded is not taught
+    back: taught, its course becomes the network's and the next round's runs succeed by less
+    again, which on one seed ratchets R's carry down to the check's 1.5 cm (docs/results.md,
+    *A margin on the kept runs*)."""
+    return clears(outcome, margin_cm / 100)
 
 
 def _own(run: ex.Execution, file: str, action: str, offset_cm: float) -> Demo:

@@ -76,3 +76,14 @@ def judge(block: np.ndarray, cfg: OutcomeConfig = OutcomeConfig()) -> Outcome:
     return Outcome(label=first + second, first=first, second=second,
                    max_right_m=float(right.max()), max_lift_m=float(lift.max()),
                    final_tilt_deg=float(tilt[-1]), final_y=float(pos[-1, 1]))
+
+
+def clears(outcome: Outcome, margin_m: float, cfg: OutcomeConfig | None = None) -> bool:
+    """Whether each half of `outcome` passed `judge`'s check by `margin_m`: R's carry, U's lift
+    and L's final place that much beyond `cfg`'s thresholds (K, a tilt, has none; a "?" half
+    passes nothing); margin 0 is the check itself (`mtrnn.practice` keeps only such runs)."""
+    cfg = cfg or OutcomeConfig()
+    need = {"R": outcome.max_right_m >= cfg.right_m + margin_m,
+            "U": outcome.max_lift_m >= cfg.lift_m + margin_m,
+            "L": outcome.final_y >= cfg.left_y + margin_m, "K": True}
+    return need.get(outcome.first, False) and need.get(outcome.second, False)
