@@ -44,7 +44,7 @@ from mtrnn.brain import Brain
 from mtrnn.threads import torch_threads
 from robots.demos import Demo
 from robots.env import OFFSET_CM, placement_problems
-from robots.outcome import Outcome, clears
+from robots.outcome import Outcome, clearance, clears
 
 
 @dataclass
@@ -95,9 +95,9 @@ def practise_round(brain: Brain, actions: list[str], cfg: PracticeConfig, round_
                    noise: float = ex.NOISE, feedback=ex.FEEDBACK, lead: float = ex.LEAD,
                    decode: str = ex.DECODE, workers: int | None = None) -> list[dict]:
     """One round's runs of each action at each placement: [{"action", "offset_cm", "trial",
-    "label", "demo" (a self-mode `Demo` where the outcome is the action, else None)}], in
-    the order action, placement, trial. The runs are shared out over `workers` forked
-    processes as `mtrnn.execute.success_table`'s are."""
+    "label", "clearance_cm" (`robots.outcome.clearance`), "demo" (a self-mode `Demo` where
+    the outcome is the action, else None)}], in the order action, placement, trial. The runs
+    are shared out over `workers` forked processes as `mtrnn.execute.success_table`'s are."""
     jobs = [(a, off, k) for a in actions for off in cfg.offsets for k in range(cfg.trials)]
     intentions = {a: (brain.is_of(a), brain.lengths[a]) for a in actions}
     runs = ex.run_trials(brain, jobs, intentions, noise, cfg.seed + round_, tuple(feedback),
@@ -108,7 +108,7 @@ def practise_round(brain: Brain, actions: list[str], cfg: PracticeConfig, round_
         if label == a and clear(run.outcome, cfg.margin_cm):
             demo = _own(run, f"{a}_round{round_}_{off:+.2f}cm_{k}.npz", a, off)
         out.append({"action": a, "offset_cm": float(off), "trial": k, "label": label,
-                    "demo": demo})
+                    "clearance_cm": 100 * clearance(run.outcome), "demo": demo})
     return out
 
 
@@ -138,8 +138,9 @@ def transfer(kept: list[Demo], actions: list[str], cfg: PracticeConfig, round_: 
     with the block there: a course that worked 0.5 cm away often works here too (measured:
     docs/results.md), and once taught back the network's own runs here can succeed in a later
     round, so success spreads past where the network's runs alone stall. [{"action",
-    "offset_cm", "from_cm", "label", "demo" (a `Demo` at this placement where the outcome is
-    the action, else None)}]. The noise seeds are the round's, after its own runs'."""
+    "offset_cm", "from_cm", "label", "clearance_cm", "demo" (a `Demo` at this placement
+    where the outcome is the action, else None)}]. The noise seeds are the round's, after its
+    own runs'."""
     jobs = []
     for a in actions:
         mine = [d for d in kept if d.action == a]
@@ -156,7 +157,7 @@ def transfer(kept: list[Demo], actions: list[str], cfg: PracticeConfig, round_: 
     for (a, off, k, src), run in zip(jobs, runs, strict=True):
         ok = run.outcome.label == a and clear(run.outcome, cfg.margin_cm)
         out.append({"action": a, "offset_cm": off, "from_cm": src.offset_cm,
-                    "label": run.outcome.label,
+                    "label": run.outcome.label, "clearance_cm": 100 * clearance(run.outcome),
                     "demo": _own(run, f"{a}_round{round_}_{off:+.2f}cm_from{src.offset_cm:+.2f}"
                                       f"cm_{k}.npz", a, off) if ok else None})
     return out
@@ -192,6 +193,7 @@ def practise(brain: Brain, actions: list[str], cfg: PracticeConfig, train, log=p
 
     bound = None if cfg.max_x is None else max(cfg.max_x, share_x())
     kept: list[Demo] = []
+    clear_of: dict[str, float] = {}        # each kept run's clearance (cm), by file
     report = []
     for r in range(cfg.rounds):
         t0 = time.perf_counter()
@@ -199,6 +201,8 @@ def practise(brain: Brain, actions: list[str], cfg: PracticeConfig, train, log=p
         before = (kept, {k: v.clone() for k, v in brain.model.state_dict().items()})
         kept = keep_newest(kept, [x["demo"] for x in runs if x["demo"] is not None], cfg.keep)
         replays = transfer(kept, actions, cfg, r, noise, lead) if cfg.transfer_cm > 0 else []
+        clear_of.update({x["demo"].file: x["clearance_cm"] for x in runs + replays
+                         if x["demo"] is not None})
         kept = keep_newest(kept, [x["demo"] for x in replays if x["demo"] is not None],
                            cfg.keep)
         rep = {"round": r, "runs": {}, "succeeded": {}, "at_cm": {}, "replays": {},
@@ -237,6 +241,11 @@ def practise(brain: Brain, actions: list[str], cfg: PracticeConfig, train, log=p
             log(f"practice round {r + 1} undone: {100 * rep['is_map_x']:.1f} % of the IS map "
                 f"distorted, over {100 * bound:g} % (practice.max_x); the next round starts "
                 f"from before it")
+        # the kept runs' median clearance over the world's check: where it falls round by
+        # round, the practice teaches runs that succeed by less and less (seed 7's R carry)
+        rep["kept_clearance_cm"] = {
+            a: float(np.median([clear_of[d.file] for d in kept if d.action == a]))
+            for a in actions if any(d.action == a for d in kept)}
     return kept, report
 
 

@@ -78,12 +78,17 @@ def judge(block: np.ndarray, cfg: OutcomeConfig = OutcomeConfig()) -> Outcome:
                    final_tilt_deg=float(tilt[-1]), final_y=float(pos[-1, 1]))
 
 
-def clears(outcome: Outcome, margin_m: float, cfg: OutcomeConfig | None = None) -> bool:
-    """Whether each half of `outcome` passed `judge`'s check by `margin_m`: R's carry, U's lift
-    and L's final place that much beyond `cfg`'s thresholds (K, a tilt, has none; a "?" half
-    passes nothing); margin 0 is the check itself (`mtrnn.practice` keeps only such runs)."""
+def clearance(outcome: Outcome, cfg: OutcomeConfig | None = None) -> float:
+    """By how much (m) `outcome` passed `judge`'s check on its worse half: R's carry, U's lift
+    or L's final place beyond `cfg`'s thresholds (K, a tilt, has none: +inf; a "?" half passed
+    nothing: -inf). `mtrnn.practice` keeps runs by it (`clears`, `keep_by: clearest`)."""
     cfg = cfg or OutcomeConfig()
-    need = {"R": outcome.max_right_m >= cfg.right_m + margin_m,
-            "U": outcome.max_lift_m >= cfg.lift_m + margin_m,
-            "L": outcome.final_y >= cfg.left_y + margin_m, "K": True}
-    return need.get(outcome.first, False) and need.get(outcome.second, False)
+    by = {"R": outcome.max_right_m - cfg.right_m, "U": outcome.max_lift_m - cfg.lift_m,
+          "L": outcome.final_y - cfg.left_y, "K": np.inf}
+    return float(min(by.get(outcome.first, -np.inf), by.get(outcome.second, -np.inf)))
+
+
+def clears(outcome: Outcome, margin_m: float, cfg: OutcomeConfig | None = None) -> bool:
+    """Whether each half of `outcome` passed `judge`'s check by `margin_m` (`clearance`); margin
+    0 is the check itself (`mtrnn.practice` keeps only such runs)."""
+    return clearance(outcome, cfg) >= margin_m

@@ -17,7 +17,7 @@ from mtrnn.practice import PracticeConfig, clear, keep_newest, practise, practis
 from mtrnn.trainer import LoopConfig, OptimConfig
 from robots.demos import Demo, load_npz
 from robots.env import EnvConfig, Hoap3Env
-from robots.outcome import Outcome
+from robots.outcome import Outcome, clearance
 
 ROOT = Path(__file__).resolve().parent.parent
 REGRESSION = ROOT / "tests" / "data" / "regression"
@@ -104,6 +104,7 @@ def test_an_imitation_run_with_practice_keeps_its_runs(tmp_path):
     assert len(rounds) == 1 and rounds[0]["runs"] == {"UL": 2}
     kept = summary["practice"]["kept"]
     assert len(kept) == rounds[0]["succeeded"]["UL"] >= 1
+    assert rounds[0]["kept_clearance_cm"]["UL"] >= 0     # kept runs passed the check
     for name in kept:
         arrays = load_npz(tmp_path / "run" / "practice" / name)
         assert arrays["P"].shape[1] == 8 and np.isfinite(arrays["P"]).all()
@@ -197,3 +198,6 @@ def test_a_success_is_kept_only_with_a_margin_over_the_worlds_check():
     assert clear(rl(1.51, 5.01), 0.0)
     assert clear(Outcome("UK", "U", "K", 0.0, 0.0331, 80.0, 0.0), 0.3)
     assert not clear(Outcome("UK", "U", "K", 0.0, 0.0329, 80.0, 0.0), 0.3)
+    assert clearance(rl(1.81, 5.31)) == pytest.approx(0.0031)   # the worse half, L
+    assert clearance(Outcome("UK", "U", "K", 0.0, 0.0331, 80.0, 0.0)) == pytest.approx(0.0031)
+    assert clearance(Outcome("R?", "R", "?", 0.03, 0.0, 0.0, 0.0)) == -np.inf
