@@ -81,7 +81,7 @@ def judge(block: np.ndarray, cfg: OutcomeConfig = OutcomeConfig()) -> Outcome:
 def clearance(outcome: Outcome, cfg: OutcomeConfig | None = None) -> float:
     """By how much (m) `outcome` passed `judge`'s check on its worse half: R's carry, U's lift
     or L's final place beyond `cfg`'s thresholds (K, a tilt, has none: +inf; a "?" half passed
-    nothing: -inf). `mtrnn.practice` keeps runs by it (`clears`, `keep_by: clearest`)."""
+    nothing: -inf). `mtrnn.practice` reports it for each run and keeps runs by `clears`."""
     cfg = cfg or OutcomeConfig()
     by = {"R": outcome.max_right_m - cfg.right_m, "U": outcome.max_lift_m - cfg.lift_m,
           "L": outcome.final_y - cfg.left_y, "K": np.inf}
