@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from robots.demos import DemoError, load_demos, load_folders, npz_bytes
-from robots.model import mjcf_sha256
+from robots.model import SceneModel, mjcf_sha256
 from robots.record import record, sequence_plan
 
 DEMOS = Path(__file__).resolve().parent.parent / "data" / "demos"
@@ -43,6 +43,12 @@ def recorded(tmp_path_factory):
 #: ray grazes an edge: at most `VV_CELLS` of all cells. On one machine recordings are identical.
 TOL = {"P": 1e-5, "Vd": 1e-5, "target": 1e-5, "block": 1e-4, "qpos": 1e-4}
 VV_CELLS = 0.001
+#: From a sequence's first flipped retina cell on, the neck (which tracks what the retina sees:
+#: Vd and the neck's qpos) may follow the flip by this much (scaled units and radians); the arms
+#: and the block stay within `TOL`. Seen on an AMD EPYC VM: a flip at step 97 of
+#: self_RK_offset-2cm moved Vd by up to 0.025 and the neck joints by 0.046 rad for 24 steps,
+#: with P within 1e-9 and the block within 7e-9.
+NECK_AFTER_FLIP = 0.1
 
 
 def test_recording_is_deterministic_and_matches_shipped(recorded, tmp_path):
@@ -53,12 +59,22 @@ def test_recording_is_deterministic_and_matches_shipped(recorded, tmp_path):
             np.testing.assert_array_equal(d1.arrays[k], d2.arrays[k], err_msg=d1.file)
     assert (recorded / "index.json").read_text() == (again / "index.json").read_text()
     flipped = cells = 0
+    neck = SceneModel.load().neck_qpos
     for d1, d2 in zip(load_demos(recorded), load_demos(DEMOS), strict=True):   # any machine
         assert d1.file == d2.file and d1.steps == d2.steps
         np.testing.assert_array_equal(d1.labels, d2.labels, err_msg=d1.file)
+        steps = np.nonzero((d1.Vv != d2.Vv).any(axis=1))[0]
+        f = steps[0] if len(steps) else d1.steps
         for k, tol in TOL.items():
-            np.testing.assert_allclose(d1.arrays[k], d2.arrays[k], rtol=0, atol=tol,
-                                       err_msg=f"{d1.file} {k}")
+            a1, a2 = d1.arrays[k], d2.arrays[k]
+            if k == "Vd":
+                _close(a1[f:], a2[f:], NECK_AFTER_FLIP, f"{d1.file} {k} after a flip")
+                a1, a2 = a1[:f], a2[:f]
+            elif k == "qpos":
+                _close(a1[f:, neck], a2[f:, neck], NECK_AFTER_FLIP, f"{d1.file} neck after a flip")
+                a1, a2 = np.delete(a1, neck, axis=1), np.delete(a2, neck, axis=1)
+                _close(d1.arrays[k][:f, neck], d2.arrays[k][:f, neck], tol, f"{d1.file} neck")
+            _close(a1, a2, tol, f"{d1.file} {k}")
         flipped += int((d1.Vv != d2.Vv).sum())
         cells += d1.Vv.size
     assert flipped <= VV_CELLS * cells, f"{flipped} of {cells} retina cells differ"
@@ -68,6 +84,10 @@ def test_recording_is_deterministic_and_matches_shipped(recorded, tmp_path):
             {k: v for k, v in e2.items() if k != "sha256"}
     assert {k: v for k, v in new.items() if k != "sequences"} == \
         {k: v for k, v in shipped.items() if k != "sequences"}
+
+
+def _close(a, b, atol: float, what: str) -> None:
+    np.testing.assert_allclose(a, b, rtol=0, atol=atol, err_msg=what)
 
 
 def test_interrupted_recording_leaves_previous_data(recorded, tmp_path):

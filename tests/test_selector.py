@@ -152,7 +152,10 @@ def test_error_in_intention_is_signalled_before_the_tip_and_lesioned_it_is_not(r
     turn = tl["turns"][0]
     assert not tl["warnings"] and not tl["errors"] and not turn["stopped"]
     assert turn["t_tipped"] is not None and not turn["goal_reached"]
-    assert turn["outcome"][1] == "K"
+    # the tipped block's last pose decides whether the world's check calls the second half a
+    # knock (`K`) or neither (`?`): a falling block's contacts differ across CPUs (seen: `?` on
+    # an AMD EPYC VM, `K` elsewhere); never the partner's goal, L
+    assert turn["outcome"][1] in ("K", "?")
 
 
 def test_novel_action_is_flagged_nothing_is_enacted_and_the_run_says_how_to_learn_it(runs):
