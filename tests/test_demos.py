@@ -59,7 +59,7 @@ def test_recording_is_deterministic_and_matches_shipped(recorded, tmp_path):
             np.testing.assert_array_equal(d1.arrays[k], d2.arrays[k], err_msg=d1.file)
     assert (recorded / "index.json").read_text() == (again / "index.json").read_text()
     flipped = cells = 0
-    neck = SceneModel.load().neck_qpos
+    neck = {"Vd": slice(None), "qpos": SceneModel.load().neck_qpos}   # the neck's columns
     for d1, d2 in zip(load_demos(recorded), load_demos(DEMOS), strict=True):   # any machine
         assert d1.file == d2.file and d1.steps == d2.steps
         np.testing.assert_array_equal(d1.labels, d2.labels, err_msg=d1.file)
@@ -67,13 +67,14 @@ def test_recording_is_deterministic_and_matches_shipped(recorded, tmp_path):
         f = steps[0] if len(steps) else d1.steps
         for k, tol in TOL.items():
             a1, a2 = d1.arrays[k], d2.arrays[k]
-            if k == "Vd":
-                _close(a1[f:], a2[f:], NECK_AFTER_FLIP, f"{d1.file} {k} after a flip")
-                a1, a2 = a1[:f], a2[:f]
-            elif k == "qpos":
-                _close(a1[f:, neck], a2[f:, neck], NECK_AFTER_FLIP, f"{d1.file} neck after a flip")
-                a1, a2 = np.delete(a1, neck, axis=1), np.delete(a2, neck, axis=1)
-                _close(d1.arrays[k][:f, neck], d2.arrays[k][:f, neck], tol, f"{d1.file} neck")
+            if k in neck:
+                cols = neck[k]
+                _close(a1[:f, cols], a2[:f, cols], tol, f"{d1.file} {k} neck")
+                _close(a1[f:, cols], a2[f:, cols], NECK_AFTER_FLIP,
+                       f"{d1.file} {k} neck after a flip")
+                rest = np.ones(a1.shape[1], dtype=bool)
+                rest[cols] = False
+                a1, a2 = a1[:, rest], a2[:, rest]
             _close(a1, a2, tol, f"{d1.file} {k}")
         flipped += int((d1.Vv != d2.Vv).sum())
         cells += d1.Vv.size
