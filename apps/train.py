@@ -40,6 +40,7 @@ from mtrnn.trainer import (
     build,
     extend,
     final_mse,
+    frozen_problems,
     optim_params,
     optimizer_tensors,
     train_loop,
@@ -142,6 +143,7 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"optim.is_lr_scale must be >= 0, got {cfg.optim.is_lr_scale}")
     if cfg.optim.diverge_factor <= 1:
         problems.append(f"optim.diverge_factor must be > 1, got {cfg.optim.diverge_factor}")
+    problems += frozen_problems("optim.frozen", cfg.optim.frozen, cfg.optim.frozen_biases)
     if not 0 <= cfg.loop.open_ratio <= 1:
         problems.append(f"loop.open_ratio must be in [0, 1], got {cfg.loop.open_ratio}")
     if not 0 <= cfg.loop.input_noise <= 0.5:

@@ -37,6 +37,12 @@ DEFAULT_CONNECTIONS = (("io", "fast"), ("fast", "io"), ("fast", "fast"), ("fast"
                        ("slow", "fast"), ("slow", "slow"))
 
 
+def connection_problems(key: str, connections) -> list[str]:
+    """The config check of connections under `key`: [target, source] pairs of `GROUPS`."""
+    return [f"{key}: {list(c)} must be [target, source] with groups {', '.join(GROUPS)}"
+            for c in connections if len(c) != 2 or any(g not in GROUPS for g in c)]
+
+
 @dataclass
 class MTRNNConfig:
     io_groups: tuple[int, ...] = (100, 36, 144)
@@ -75,10 +81,7 @@ class MTRNNConfig:
         if self.init_scale < 0 or self.is_init <= 0:
             problems.append(f"init_scale must be >= 0 and is_init > 0, got {self.init_scale}, "
                             f"{self.is_init}")
-        for c in self.connections:
-            if len(c) != 2 or any(g not in GROUPS for g in c):
-                problems.append(f"connections: {c} must be [target, source] with groups "
-                                f"{GROUPS}")
+        problems += connection_problems("connections", self.connections)
         if self.is_layout not in ("random", "corners"):
             problems.append(f"is_layout must be random or corners, got {self.is_layout!r}")
         if not self.io_groups or any(not 1 <= n <= 10_000 for n in self.io_groups):
@@ -164,6 +167,35 @@ class MTRNN(torch.nn.Module):
     def weight_masks(self) -> dict[str, torch.Tensor]:
         """The connectivity mask of each weight matrix, by parameter name."""
         return {"W_in": self.m_in, "W_cc": self.m_cc, "W_out": self.m_out, "W_oo": self.m_oo}
+
+    def block_masks(self, connections=(), biases=()) -> dict[str, torch.Tensor]:
+        """Where, in each parameter (by name), the weights of `connections` ([target, source]
+        pairs of `GROUPS`, as `MTRNNConfig.connections`) and the biases of the groups
+        `biases` are: boolean masks of the parameters' shapes, for the parameters they touch."""
+        nf = self.cfg.n_fast
+        ctx = {"fast": slice(0, nf), "slow": slice(nf, self.n_ctx)}
+        out: dict[str, torch.Tensor] = {}
+
+        def mark(name: str, index) -> None:
+            p = getattr(self, name)
+            m = out.setdefault(name, torch.zeros(p.shape, dtype=torch.bool))
+            m[index] = True
+
+        for target, source in connections:
+            if (target, source) == ("io", "io"):
+                mark("W_oo", slice(None))
+            elif target == "io":
+                mark("W_out", (slice(None), ctx[source]))
+            elif source == "io":
+                mark("W_in", ctx[target])
+            else:
+                mark("W_cc", (ctx[target], ctx[source]))
+        for g in biases:
+            if g == "io":
+                mark("b_o", slice(None))
+            else:
+                mark("b_c", ctx[g])
+        return out
 
     def masked_weights(self):
         return (self.W_in * self.m_in, self.W_cc * self.m_cc, self.W_out * self.m_out,

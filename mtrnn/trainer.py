@@ -31,11 +31,21 @@ from mtrnn.checkpoint import CheckpointError
 from mtrnn.classify import ClassifierConfig, PrimitiveClassifier
 from mtrnn.data import MODALITIES, NOISY, Batch, action_steps, make_batch
 from mtrnn.layout import action_distances, corner_layout
-from mtrnn.model import MTRNN, MTRNNConfig
+from mtrnn.model import GROUPS, MTRNN, MTRNNConfig, connection_problems
 from mtrnn.optimizers import SGD, Adam, clip_grad_norm_
 from mtrnn.threads import torch_threads
 from robots.demos import Demo
 from tpm.som import SOM
+
+
+def frozen_problems(key: str, connections, biases) -> list[str]:
+    """The config check of frozen connections ([target, source] pairs of the model's groups)
+    and biases (groups), under the keys `key` and `key`_biases."""
+    p = connection_problems(key, connections)
+    for g in biases:
+        if g not in GROUPS:
+            p.append(f"{key}_biases: {g!r} must be one of {', '.join(GROUPS)}")
+    return p
 
 
 @dataclass
@@ -55,6 +65,14 @@ class OptimConfig:
     # RL region the first model already has; plain gradient descent continues at its own lr
     continue_lr: float = 0.0005
     diverge_factor: float = 100.0
+    # connections ([target, source], as model.connections) whose weights, and groups whose
+    # biases, the training leaves as they are (`MTRNN.block_masks`; the practice's rounds too).
+    # E.g. an imitation that keeps the primitives (Yamashita & Tani 2008: the fast context
+    # holds them, the slow one their order): frozen=[[io,fast],[fast,io],[fast,fast]]
+    # frozen_biases=[io,fast]; measured over seeds 0-7 and not the default: docs/results.md,
+    # *The imitation with the primitives frozen*
+    frozen: list[list[str]] = field(default_factory=list)
+    frozen_biases: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -242,6 +260,9 @@ def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_l
     # gradient: None says so, and spares its optimizer arithmetic (mtrnn.optimizers)
     dead = {n for n, m in model.weight_masks().items() if not m.any()}
     opt = make_optimizer(named, optim_cfg)
+    frozen = {n: m.to(getattr(model, n).device) for n, m in
+              model.block_masks(optim_cfg.frozen, optim_cfg.frozen_biases).items()}
+    held = {n: getattr(model, n).detach()[m].clone() for n, m in frozen.items()}
     if opt_tensors:
         restore_optimizer(opt, names, opt_tensors)
     dt = brain.dtype
@@ -284,10 +305,16 @@ def _loop(brain, batch, optim_cfg, loop, start_epoch, opt_tensors, history, on_l
             if not done:
                 for p, n in zip(params, names, strict=True):
                     p.grad = None if n in dead else grads[n]
+                    if n in frozen and p.grad is not None:
+                        p.grad = p.grad.masked_fill(frozen[n], 0)
                 if optim_cfg.clip > 0:
                     clip_grad_norm_(params, optim_cfg.clip)
                 with torch_threads(1):      # elementwise: the same numbers, no thread wake-ups
                     opt.step()
+                    # a zero gradient still moves a weight with Adam moments restored from a
+                    # checkpoint: the frozen entries are put back as they were
+                    for n, mask in frozen.items():
+                        getattr(model, n).data[mask] = held[n]
             h["loss"].append(loss)
             h["mse"].append(mse)
             if h["epoch_at_target"] is None and mse <= loop.target_mse:

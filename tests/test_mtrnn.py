@@ -195,6 +195,44 @@ def test_training_reduces_loss_and_divergence_is_caught():
         train_loop(_fake_brain(m), bad, OptimConfig(), LoopConfig(epochs=5, open_ratio=1.0))
 
 
+def test_frozen_connections_and_biases_stay_and_the_rest_learns():
+    """`optim.frozen` / `frozen_biases` (here the primitives: IO <-> fast and fast -> fast
+    with the IO and fast biases): those entries come out of training bit for bit as they went
+    in, also under Adam moments that would move them, while the slow context's weights, the
+    slow -> fast ones and the IS learn; the masks cover exactly the blocks named."""
+    from mtrnn.trainer import make_optimizer, optim_params, optimizer_tensors, train_loop
+
+    frozen = [["io", "fast"], ["fast", "io"], ["fast", "fast"]]
+    m = small()
+    nf, masks = m.cfg.n_fast, m.block_masks(frozen, ["io", "fast"])
+    assert set(masks) == {"W_in", "W_cc", "W_out", "b_c", "b_o"}
+    assert masks["W_in"][:nf].all() and not masks["W_in"][nf:].any()
+    assert masks["W_cc"][:nf, :nf].all() and masks["W_cc"].sum() == nf * nf
+    assert masks["W_out"][:, :nf].all() and not masks["W_out"][:, nf:].any()
+    assert masks["b_c"].sum() == nf and masks["b_o"].all()
+    before = {n: p.detach().clone() for n, p in m.named_parameters()}
+    # Adam moments of a run that trained everything: a zero gradient alone would still step
+    moments = small()
+    opt = make_optimizer(optim_params(moments), OptimConfig(lr=0.01))
+    for p in moments.parameters():
+        p.grad = torch.ones_like(p)
+    opt.step()
+    tensors = optimizer_tensors(opt, [n for n, _ in optim_params(moments)])
+    h = train_loop(_fake_brain(m), _batch(m), OptimConfig(lr=0.01, frozen=frozen,
+                                                          frozen_biases=["io", "fast"]),
+                   LoopConfig(epochs=40, open_ratio=0.7), opt_tensors=tensors)
+    assert h["loss"][-1] < h["loss"][0]
+    for n, mask in masks.items():
+        assert torch.equal(getattr(m, n).detach()[mask], before[n][mask]), n
+    learnt = [("W_cc", (slice(nf, None), slice(None))),          # into the slow context
+              ("W_cc", (slice(None, nf), slice(nf, None))),      # slow -> fast
+              ("b_c", slice(nf, None)), ("IS", slice(None))]
+    for n, index in learnt:
+        assert (getattr(m, n).detach()[index] != before[n][index]).any(), n
+    with pytest.raises(KeyError):
+        small().block_masks([["io", "brain"]])
+
+
 def test_the_open_ratio_schedule_goes_linearly_to_its_final_share_and_is_used():
     """`loop.open_ratio_final` (scheduled sampling): open_ratio at the first epoch, the final
     share at the last, linear between; a schedule that stays put trains bit for bit as no

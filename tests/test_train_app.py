@@ -15,7 +15,7 @@ from apps.train import DataConfig, EvalConfig, TrainApp, run
 from mtrnn.brain import Brain
 from mtrnn.checkpoint import CheckpointError
 from mtrnn.model import MTRNNConfig
-from mtrnn.trainer import LoopConfig
+from mtrnn.trainer import LoopConfig, OptimConfig
 from robots.demos import DemoError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -114,6 +114,20 @@ def test_bad_values_fail_before_training(tmp_path):
         cfg.eval.decode = "max"
         run(cfg, tmp_path / "x", log=lambda *_: None)
     assert not (tmp_path / "x").exists()
+
+
+def test_frozen_connections_name_the_models_groups():
+    """`optim.frozen` takes [target, source] pairs and `optim.frozen_biases` groups of the
+    model (io, fast, slow); every bad entry is named in the config's one message."""
+    from apps.train import validate
+
+    cfg = quick(optim=OptimConfig(frozen=[["io", "fast"], ["fast", "brain"], ["slow"]],
+                                  frozen_biases=["fast", "IO"]))
+    assert [p.split(":")[0] for p in validate(cfg)] == [
+        "optim.frozen", "optim.frozen", "optim.frozen_biases"]
+    assert "['fast', 'brain'] must be [target, source]" in validate(cfg)[0]
+    cfg.optim = OptimConfig(frozen=[["io", "fast"], ["slow", "slow"]], frozen_biases=["io"])
+    assert validate(cfg) == []
 
 
 def test_extra_data_folders_are_checked_before_training():
