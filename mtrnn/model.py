@@ -43,6 +43,27 @@ def connection_problems(key: str, connections) -> list[str]:
             for c in connections if len(c) != 2 or any(g not in GROUPS for g in c)]
 
 
+def connection_blocks(connections, n_fast: int, n_ctx: int, n_io: int) -> dict[str, torch.Tensor]:
+    """Where the weights of `connections` ([target, source] pairs of `GROUPS`) lie in each
+    weight matrix: boolean masks by parameter name, W_in (C, N), W_cc (C, C), W_out (N, C) and
+    W_oo (N, N), rows the targets. The model's connectivity and `MTRNN.block_masks` alike."""
+    ctx = {"fast": slice(0, n_fast), "slow": slice(n_fast, n_ctx)}
+    out = {"W_in": torch.zeros(n_ctx, n_io, dtype=torch.bool),
+           "W_cc": torch.zeros(n_ctx, n_ctx, dtype=torch.bool),
+           "W_out": torch.zeros(n_io, n_ctx, dtype=torch.bool),
+           "W_oo": torch.zeros(n_io, n_io, dtype=torch.bool)}
+    for target, source in connections:
+        if (target, source) == ("io", "io"):
+            out["W_oo"][:] = True
+        elif target == "io":
+            out["W_out"][:, ctx[source]] = True
+        elif source == "io":
+            out["W_in"][ctx[target]] = True
+        else:
+            out["W_cc"][ctx[target], ctx[source]] = True
+    return out
+
+
 @dataclass
 class MTRNNConfig:
     io_groups: tuple[int, ...] = (100, 36, 144)
@@ -107,20 +128,8 @@ class MTRNN(torch.nn.Module):
                 * cfg.init_scale)
 
         conn = {tuple(c) for c in cfg.connections}
-        ctx_group = torch.tensor([0] * nf + [1] * cfg.n_slow)  # 0 fast, 1 slow
-        name = ("fast", "slow")
-
-        def ctx_mask(src: str) -> torch.Tensor:
-            return torch.tensor([float((name[g], src) in conn) for g in ctx_group])
-
-        m_in = ctx_mask("io")[:, None].expand(C, N)
-        m_cc = torch.stack([ctx_mask(name[g]) for g in ctx_group], 1)
-        m_out = torch.tensor([float(("io", name[g]) in conn) for g in ctx_group])
-        self.register_buffer("m_in", m_in.double().contiguous())
-        self.register_buffer("m_cc", m_cc.double().contiguous())
-        self.register_buffer("m_out", m_out[None, :].expand(N, C).double().contiguous())
-        self.register_buffer("m_oo", torch.full((N, N), float(("io", "io") in conn),
-                                                dtype=torch.float64))
+        for n, m in connection_blocks(conn, nf, C, N).items():
+            self.register_buffer("m" + n[1:], m.double())
         self.has_oo = ("io", "io") in conn
         self.W_in = mat(C, N)
         self.W_cc = mat(C, C)
@@ -173,28 +182,13 @@ class MTRNN(torch.nn.Module):
         pairs of `GROUPS`, as `MTRNNConfig.connections`) and the biases of the groups
         `biases` are: boolean masks of the parameters' shapes, for the parameters they touch."""
         nf = self.cfg.n_fast
+        out = {n: m for n, m in
+               connection_blocks(connections, nf, self.n_ctx, self.n_io).items() if m.any()}
         ctx = {"fast": slice(0, nf), "slow": slice(nf, self.n_ctx)}
-        out: dict[str, torch.Tensor] = {}
-
-        def mark(name: str, index) -> None:
-            p = getattr(self, name)
-            m = out.setdefault(name, torch.zeros(p.shape, dtype=torch.bool))
-            m[index] = True
-
-        for target, source in connections:
-            if (target, source) == ("io", "io"):
-                mark("W_oo", slice(None))
-            elif target == "io":
-                mark("W_out", (slice(None), ctx[source]))
-            elif source == "io":
-                mark("W_in", ctx[target])
-            else:
-                mark("W_cc", (ctx[target], ctx[source]))
         for g in biases:
-            if g == "io":
-                mark("b_o", slice(None))
-            else:
-                mark("b_c", ctx[g])
+            name, index = ("b_o", slice(None)) if g == "io" else ("b_c", ctx[g])
+            out.setdefault(name, torch.zeros(getattr(self, name).shape, dtype=torch.bool))
+            out[name][index] = True
         return out
 
     def masked_weights(self):
