@@ -1,7 +1,8 @@
 """Teaching sequences as MTRNN training tensors: TPM codes, loss masks, action and mode labels.
 
 Each sequence becomes q (T, 280) = [P code | Vd code | Vv code] from the three TPMs (Eq 1). The
-loss mask drops step 0 (nothing predicts it), padding past a sequence's end, and the P group of
+loss mask drops step 0 (nothing predicts it), the steps before a sequence's `loss_from` (a
+practised run's first half: `mtrnn.practice`), padding past a sequence's end, and the P group of
 demonstrator sequences, which carry no proprioceptive target (Arie et al. 2011 Sec 2.2.4).
 """
 
@@ -90,7 +91,7 @@ def make_batch(demos: list[Demo], maps: dict[str, SOM], actions: list[str]) -> B
     mask = torch.zeros(B, T, N, dtype=torch.float64)
     for i, d in enumerate(demos):
         q[i, :d.steps] = encode(maps, d.P, d.Vd, d.Vv)
-        mask[i, 1:d.steps] = 1
+        mask[i, max(1, d.loss_from):d.steps] = 1
         if d.mode == "other":
             mask[i, :, :sizes[0]] = 0
     return Batch(q=q, mask=mask,

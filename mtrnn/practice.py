@@ -44,7 +44,7 @@ from mtrnn.brain import Brain
 from mtrnn.threads import torch_threads
 from robots.demos import Demo
 from robots.env import OFFSET_CM, placement_problems
-from robots.outcome import Outcome, clearance, clears
+from robots.outcome import Outcome, clearance, clears, peak_step
 
 
 @dataclass
@@ -69,6 +69,11 @@ class PracticeConfig:
     # (`clear`); 0: every success (measured at 0.3: docs/results.md, *A margin on the kept
     # runs*)
     margin_cm: float = 0.0
+    # False: a kept run is taught only from the step its first primitive peaked on
+    # (`robots.outcome.peak_step`: R's block farthest right, U's highest), as its first half
+    # is one the teaching already has, done less well (measured over seeds 0-7, not yet the
+    # default: docs/results.md, *Kept runs taught from R's end*); True: the whole run
+    whole_runs: bool = True
 
     def validate(self, key: str = "practice") -> list[str]:
         p = []
@@ -106,7 +111,7 @@ def practise_round(brain: Brain, actions: list[str], cfg: PracticeConfig, round_
     for (a, off, k), (label, run) in zip(jobs, runs, strict=True):
         demo = None
         if label == a and clear(run.outcome, cfg.margin_cm):
-            demo = _own(run, f"{a}_round{round_}_{off:+.2f}cm_{k}.npz", a, off)
+            demo = _own(run, f"{a}_round{round_}_{off:+.2f}cm_{k}.npz", a, off, cfg.whole_runs)
         out.append({"action": a, "offset_cm": float(off), "trial": k, "label": label,
                     "clearance_cm": 100 * clearance(run.outcome), "demo": demo})
     return out
@@ -121,12 +126,14 @@ def clear(outcome: Outcome, margin_cm: float) -> bool:
     return clears(outcome, margin_cm / 100)
 
 
-def _own(run: ex.Execution, file: str, action: str, offset_cm: float) -> Demo:
+def _own(run: ex.Execution, file: str, action: str, offset_cm: float, whole: bool) -> Demo:
     """A run as one of the robot's own self-mode sequences: its readings without the sensor
-    noise, as the teacher's recordings have them."""
+    noise, as the teacher's recordings have them, taught from its first primitive's peak on
+    unless `whole`."""
     arrays = {"P": run.P_clean, "Vd": run.Vd_clean, "Vv": run.Vv, "block": run.block}
     return Demo(file=file, action=action, mode="self", offset_cm=float(offset_cm), view_deg=0.0,
-                outcome_ok=True, arrays={n: v.astype(np.float32) for n, v in arrays.items()})
+                outcome_ok=True, arrays={n: v.astype(np.float32) for n, v in arrays.items()},
+                loss_from=1 if whole else peak_step(run.block, action[0]))
 
 
 def transfer(kept: list[Demo], actions: list[str], cfg: PracticeConfig, round_: int,
@@ -159,7 +166,7 @@ def transfer(kept: list[Demo], actions: list[str], cfg: PracticeConfig, round_: 
         out.append({"action": a, "offset_cm": off, "from_cm": src.offset_cm,
                     "label": run.outcome.label, "clearance_cm": 100 * clearance(run.outcome),
                     "demo": _own(run, f"{a}_round{round_}_{off:+.2f}cm_from{src.offset_cm:+.2f}"
-                                      f"cm_{k}.npz", a, off) if ok else None})
+                                      f"cm_{k}.npz", a, off, cfg.whole_runs) if ok else None})
     return out
 
 

@@ -83,6 +83,10 @@ class Demo:
     # how far (cm, to the right) the teacher's U set the block down from where it lifted it
     # (`robots.teacher.TeacherConfig.u_set_down_m`; 0 in the paper's set)
     set_down_cm: float = 0.0
+    # the first step whose prediction the training loss counts (step 0 is the given input,
+    # never a prediction); a practised run is taught from its first primitive's peak on
+    # (`mtrnn.practice`, `PracticeConfig.whole_runs`). Not stored in the .npz
+    loss_from: int = 1
 
     @property
     def steps(self) -> int:

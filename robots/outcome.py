@@ -78,6 +78,20 @@ def judge(block: np.ndarray, cfg: OutcomeConfig = OutcomeConfig()) -> Outcome:
                    final_tilt_deg=float(tilt[-1]), final_y=float(pos[-1, 1]))
 
 
+def peak_step(block: np.ndarray, first: str) -> int:
+    """The step of a (T, 7) block pose trajectory at which its first half's primitive peaked:
+    for R the block lay farthest right (least y), for U highest (greatest z); the first such
+    step. `mtrnn.practice` teaches a kept run from there on."""
+    block = np.asarray(block, float)
+    if block.ndim != 2 or block.shape[1] != 7 or len(block) < 2:
+        raise ValueError(f"block trajectory must be (T>=2, 7), got {block.shape}")
+    if first == "R":
+        return int(np.argmin(block[:, 1]))
+    if first == "U":
+        return int(np.argmax(block[:, 2]))
+    raise ValueError(f"a first half is R or U, got {first!r}")
+
+
 def clearance(outcome: Outcome, cfg: OutcomeConfig | None = None) -> float:
     """By how much (m) `outcome` passed `judge`'s check on its worse half: R's carry, U's lift
     or L's final place beyond `cfg`'s thresholds (K, a tilt, has none: +inf; a "?" half passed

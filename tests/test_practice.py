@@ -3,6 +3,7 @@ sequences, recorded without the sensor noise, the newest kept per placement, and
 imitation's run trains on them and says so in its summary, checkpoint and folder."""
 
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -12,12 +13,13 @@ import torch
 from apps.train import DataConfig, EvalConfig, TrainApp, resume_problems, run, validate
 from mtrnn.brain import Brain
 from mtrnn.checkpoint import load as load_ckpt
+from mtrnn.data import make_batch
 from mtrnn.execute import execute
 from mtrnn.practice import PracticeConfig, clear, keep_newest, practise, practise_round, transfer
 from mtrnn.trainer import LoopConfig, OptimConfig
 from robots.demos import Demo, load_npz
 from robots.env import EnvConfig, Hoap3Env
-from robots.outcome import Outcome, clearance
+from robots.outcome import Outcome, clearance, peak_step
 
 ROOT = Path(__file__).resolve().parent.parent
 REGRESSION = ROOT / "tests" / "data" / "regression"
@@ -135,6 +137,25 @@ def test_a_kept_run_is_replayed_where_no_run_has_succeeded_yet(brain):
     np.testing.assert_allclose(d.arrays["P"], src.arrays["P"], atol=0.05)   # the same course
     assert not np.array_equal(d.arrays["P"], src.arrays["P"])               # ... run anew
     assert transfer(kept, ["UL"], PracticeConfig(offsets=[0.75], transfer_cm=0.25), 0) == []
+
+
+def test_kept_runs_can_be_taught_from_their_first_primitives_peak(brain):
+    """With `whole_runs` off a kept run's loss counts only from the step its first primitive
+    peaked on (U: the block at its highest), so the practice teaches what comes after it and
+    not the first half again; on, the whole run as before. The run is the same either way."""
+    cfg = PracticeConfig(offsets=[0.25], trials=1, whole_runs=False)
+    d = next(x["demo"] for x in practise_round(brain, ["UL"], cfg, 0) if x["demo"])
+    z = d.arrays["block"][:, 2]
+    assert d.loss_from == int(np.argmax(z)) and 10 < d.loss_from < d.steps - 10
+    assert z[d.loss_from] - z[0] > 0.03                         # U's lift, as judged
+    mask = make_batch([d], brain.maps, brain.actions).mask[0]
+    assert not mask[:d.loss_from].any() and bool(mask[d.loss_from:d.steps].all())
+    whole = next(x["demo"] for x in practise_round(brain, ["UL"], replace(cfg, whole_runs=True),
+                                                   0) if x["demo"])
+    assert whole.loss_from == 1
+    np.testing.assert_array_equal(whole.arrays["P"], d.arrays["P"])
+    with pytest.raises(ValueError, match="R or U"):
+        peak_step(d.arrays["block"], "K")
 
 
 def test_a_round_that_distorts_the_is_map_is_undone(brain):
