@@ -55,11 +55,17 @@ class Outcome:
         return self.label == action
 
 
-def judge(block: np.ndarray, cfg: OutcomeConfig = OutcomeConfig()) -> Outcome:
-    """Judge a (T, 7) block pose trajectory (position, w-x-y-z quaternion)."""
+def _trajectory(block) -> np.ndarray:
+    """A (T>=2, 7) block pose trajectory (position, w-x-y-z quaternion) as floats, or why not."""
     block = np.asarray(block, float)
     if block.ndim != 2 or block.shape[1] != 7 or len(block) < 2:
         raise ValueError(f"block trajectory must be (T>=2, 7), got {block.shape}")
+    return block
+
+
+def judge(block: np.ndarray, cfg: OutcomeConfig = OutcomeConfig()) -> Outcome:
+    """Judge a (T, 7) block pose trajectory (position, w-x-y-z quaternion)."""
+    block = _trajectory(block)
     pos, quat = block[:, :3], block[:, 3:]
     tilt = tilt_deg(quat)
     lift = pos[:, 2] - pos[0, 2]
@@ -82,9 +88,7 @@ def peak_step(block: np.ndarray, first: str) -> int:
     """The step of a (T, 7) block pose trajectory at which its first half's primitive peaked:
     for R the block lay farthest right (least y), for U highest (greatest z); the first such
     step. `mtrnn.practice` teaches a kept run from there on."""
-    block = np.asarray(block, float)
-    if block.ndim != 2 or block.shape[1] != 7 or len(block) < 2:
-        raise ValueError(f"block trajectory must be (T>=2, 7), got {block.shape}")
+    block = _trajectory(block)
     if first == "R":
         return int(np.argmin(block[:, 1]))
     if first == "U":
