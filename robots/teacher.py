@@ -39,7 +39,10 @@ HOLD_STEPS = 5     # still steps at home before and after an action
 @dataclass(frozen=True)
 class TeacherConfig:
     right_m: float = 0.02      # R carries the block this far to the right
-    min_y: float = -0.03       # ... but not beyond here: the left hand must still reach it for K
+    # ... but not beyond here. It clamps no taught placement, only the workspace check's -3 cm
+    # (1.7 cm there); the teacher's own K still follows carries to y = -4.5 cm
+    # (docs/results.md, *Why RK fails at -3 cm*)
+    min_y: float = -0.03
     lift_m: float = 0.05       # U lifts by this much
     u_set_down_m: float = 0.0  # ... and sets it down this far to the right (-y) of where it was
     carry_lift_m: float = 0.02  # R and L carry the block this high above the bench
