@@ -304,7 +304,8 @@ def main(argv: list[str] | None = None) -> None:
                     help="a run directory or its checkpoint (default outputs/latest)")
     ap.add_argument("--actions", nargs="+", help="default: every learned action")
     ap.add_argument("--offsets", nargs="+", type=between(*OFFSET_CM),
-                    default=[-2, -1, 0, 1, 2], help="object offsets (cm)")
+                    help="object offsets (cm; default -2 -1 0 1 2, the evaluation's; with "
+                         "--figure -2 0)")
     ap.add_argument("--trials", type=count(1), default=3)
     ap.add_argument("--noise", type=nonnegative, default=NOISE)
     ap.add_argument("--seed", type=count(0), default=0)
@@ -315,8 +316,8 @@ def main(argv: list[str] | None = None) -> None:
                          " mean: the paper's Eq 2)")
     ap.add_argument("--figure", metavar="PNG",
                     help="instead of the table: draw the block's course for each action at "
-                         "offsets -2 and 0 cm (noise-free), taught vs executed with --feedback "
-                         "and with the all-real input")
+                         "each offset (noise-free), taught vs executed with --feedback and with "
+                         "the all-real input")
     ap.add_argument("--replay", action="store_true",
                     help="instead of the table: replay each taught self sequence's posture as "
                          "arm targets, raw and through the P map (the bound on acting)")
@@ -351,8 +352,8 @@ def _main(a, ap) -> None:
     if a.figure:
         if Path(a.figure).suffix.lower() != ".png" or not Path(a.figure).parent.is_dir():
             ap.error(f"--figure: {a.figure!r} must be a .png in an existing folder")
-        courses_figure(brain, a.actions or brain.actions, fb, a.lead, decode=a.decode).savefig(
-            a.figure, dpi=100)
+        courses_figure(brain, a.actions or brain.actions, fb, a.lead, a.offsets or (-2.0, 0.0),
+                       a.decode).savefig(a.figure, dpi=100)
         print(f"wrote {a.figure}")
         return
     if a.replay:
@@ -370,8 +371,8 @@ def _main(a, ap) -> None:
         return
     intentions = given_intentions(brain, a, ap)
     table = success_table(brain, list(intentions) if intentions else a.actions or brain.actions,
-                          tuple(a.offsets), a.trials, a.noise, a.seed, fb, a.lead,
-                          decode=a.decode, intentions=intentions)
+                          tuple(a.offsets or (-2, -1, 0, 1, 2)), a.trials, a.noise, a.seed, fb,
+                          a.lead, decode=a.decode, intentions=intentions)
     print(format_table(table))
 
 
