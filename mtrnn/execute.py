@@ -41,6 +41,9 @@ DECODE = "inverse"
 DECODES = ("inverse", "mean")
 #: Sensor and actuator noise (std of the scaled readings and targets) of the executed trials.
 NOISE = 0.005
+#: Block offsets (cm) of the success table (the evaluation's) and of `courses_figure`.
+TABLE_OFFSETS = (-2, -1, 0, 1, 2)
+FIGURE_OFFSETS = (-2.0, 0.0)
 
 
 def decode_problems(name: str, decode) -> list[str]:
@@ -205,7 +208,7 @@ def replay_table(brain: Brain, demos, trials: int = 3, noise: float = NOISE, see
     return out
 
 
-def success_table(brain: Brain, actions: list[str], offsets=(-2, -1, 0, 1, 2), trials: int = 3,
+def success_table(brain: Brain, actions: list[str], offsets=TABLE_OFFSETS, trials: int = 3,
                   noise: float = NOISE, seed: int = 0,
                   feedback: tuple[float, float, float] = FEEDBACK,
                   lead: float = LEAD, workers: int | None = None, decode: str = DECODE,
@@ -352,7 +355,7 @@ def _main(a, ap) -> None:
     if a.figure:
         if Path(a.figure).suffix.lower() != ".png" or not Path(a.figure).parent.is_dir():
             ap.error(f"--figure: {a.figure!r} must be a .png in an existing folder")
-        courses_figure(brain, a.actions or brain.actions, fb, a.lead, a.offsets or (-2.0, 0.0),
+        courses_figure(brain, a.actions or brain.actions, fb, a.lead, a.offsets or FIGURE_OFFSETS,
                        a.decode).savefig(a.figure, dpi=100)
         print(f"wrote {a.figure}")
         return
@@ -371,7 +374,7 @@ def _main(a, ap) -> None:
         return
     intentions = given_intentions(brain, a, ap)
     table = success_table(brain, list(intentions) if intentions else a.actions or brain.actions,
-                          tuple(a.offsets or (-2, -1, 0, 1, 2)), a.trials, a.noise, a.seed, fb,
+                          tuple(a.offsets or TABLE_OFFSETS), a.trials, a.noise, a.seed, fb,
                           a.lead, decode=a.decode, intentions=intentions)
     print(format_table(table))
 
@@ -407,7 +410,7 @@ def given_intentions(brain: Brain, a, ap) -> dict[str, tuple[torch.Tensor, int]]
 
 
 def courses_figure(brain: Brain, actions: list[str], feedback: tuple[float, float, float],
-                   lead: float = LEAD, offsets=(-2.0, 0.0), decode: str = DECODE):
+                   lead: float = LEAD, offsets=FIGURE_OFFSETS, decode: str = DECODE):
     """`mtrnn.figures.execution_courses` for each action and offset, noise-free: the taught
     sequence (where one was recorded) and executions with `feedback` and with the real input."""
     from mtrnn.figures import execution_courses

@@ -156,7 +156,7 @@ def test_taught_postures_played_as_arm_targets_reach_their_outcomes(teaching, ac
     assert follow(env, d.P, d.offset_cm, seed=3).outcome.label == action
 
 
-def test_course_figure_draws_each_action_at_each_offset_asked(tmp_path):
+def test_course_figure_draws_each_action_at_each_offset_asked(tmp_path, monkeypatch):
     """`python -m mtrnn.execute --figure` draws the block's course at the --offsets given (the
     edges, where the imitated RL misses: docs/results.md), -2 and 0 cm when none are."""
     import matplotlib.pyplot as plt
@@ -172,13 +172,10 @@ def test_course_figure_draws_each_action_at_each_offset_asked(tmp_path):
         opened.append(axes)
         return fig, axes
 
-    plt.subplots = spy
-    try:
-        main(["--checkpoint", str(CKPT.parent), "--actions", "RK", "--offsets", "1", "2.5",
-              "--figure", str(png)])
-        main(["--checkpoint", str(CKPT.parent), "--actions", "UK", "--figure", str(png)])
-    finally:
-        plt.subplots = real_subplots
+    monkeypatch.setattr(plt, "subplots", spy)
+    main(["--checkpoint", str(CKPT.parent), "--actions", "RK", "--offsets", "1", "2.5",
+          "--figure", str(png)])
+    main(["--checkpoint", str(CKPT.parent), "--actions", "UK", "--figure", str(png)])
     assert png.stat().st_size > 10_000
     titles = [[ax.get_title() for ax in axes[0]] for axes in opened]
     assert titles == [["RK at +1 cm", "RK at +2.5 cm"], ["UK at -2 cm", "UK at +0 cm"]]
