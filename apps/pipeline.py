@@ -72,6 +72,7 @@ def continue_pipeline(cfg, run_dir: Path, first: dict, train, log=print) -> dict
                        loop=replace(cfg.loop, epochs=p.imitate_epochs),
                        optim=replace(cfg.optim, lr=cfg.optim.continue_lr),
                        practice=replace(cfg.practice, rounds=p.imitate_practice),
+                       corrective=replace(cfg.corrective, rounds=0),
                        pipeline=replace(p, enabled=False))
         log(f"pipeline: imitating {', '.join(p.imitate)} from the demonstrator")
         second = train(icfg, run_dir / "imitated", log=log)

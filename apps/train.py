@@ -19,6 +19,7 @@ from mtrnn import distributed
 from mtrnn.backends import backend_problems, device_problems, resolve
 from mtrnn.brain import Brain, TPMConfig
 from mtrnn.checkpoint import CheckpointError, json_path
+from mtrnn.corrective import CorrectiveConfig, act_taught, corrective_batch, tally
 from mtrnn.data import MODALITIES, NOISY, make_batch, with_input_noise
 from mtrnn.execute import (
     DECODE,
@@ -112,6 +113,9 @@ class TrainApp:
     optim: OptimConfig = field(default_factory=OptimConfig)
     loop: LoopConfig = field(default_factory=LoopConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
+    # after training: act out each taught self-mode sequence and train on the readings as
+    # input, the teacher's codes the targets (mtrnn.corrective); the imitation never does
+    corrective: CorrectiveConfig = field(default_factory=CorrectiveConfig)
     # after training: act out the data.observe_only actions, keep the runs that worked and
     # train on them (mtrnn.practice; experiment=imitate_rl practises 4 rounds)
     practice: PracticeConfig = field(default_factory=PracticeConfig)
@@ -213,6 +217,15 @@ def validate(cfg: TrainApp) -> list[str]:
         problems.append(f"dtype must be float32 or float64, got {cfg.dtype!r}")
     problems += cfg.pipeline.validate()
     problems += cfg.practice.validate()
+    problems += cfg.corrective.validate()
+    if cfg.corrective.rounds:
+        for other, why in ((cfg.resume, "resume (resume the training, then correct it with "
+                                        "init_from)"),
+                           (cfg.loop.distributed, "loop.distributed"),
+                           (cfg.init_from, "init_from (the first training's stage: the "
+                                           "imitation's closed-loop stage is the practice)")):
+            if other:
+                problems.append(f"corrective.rounds > 0 and {why} exclude each other")
     if cfg.practice.rounds:
         if not cfg.data.observe_only:
             problems.append("practice.rounds > 0 practises the actions learned only by "
@@ -364,6 +377,8 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
             distributed.close()
     if not writes:          # rank 0 evaluates and writes
         return {"rank": ranks.rank, "epochs": len(history["loss"]), "loss": history["loss"][-1]}
+    corrective = _correct(cfg, brain, batch, demos, device, run_dir, history, log, writer) \
+        if cfg.corrective.rounds else None
     practice = _practise(cfg, brain, demos, device, run_dir, history, log, writer) \
         if cfg.practice.rounds else None
     mse, by_mod = final_mse(brain, batch)
@@ -384,6 +399,7 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
         "tpm": {k: {"quantisation_error": brain.maps[k].quantisation_error(x),
                     "topographic_error": brain.maps[k].topographic_error(x)}
                 for k, x in _tpm_data(demos).items()},
+        "corrective": corrective,
         "practice": practice,
     }
     summary.update(evaluate(brain, demos, cfg.eval, writer, run_dir, log,
@@ -407,6 +423,9 @@ def resume_problems(meta: dict, cfg: TrainApp, brain: Brain, demos) -> list[str]
     the sequences' actions)."""
     p = []
     epoch, h = meta.get("epoch"), meta.get("history")
+    if meta.get("corrective"):
+        p.append("it was corrected after its training (corrective.rounds): resume the "
+                 "training it started from instead")
     if meta.get("practice"):
         p.append("it was practised after its training (practice.rounds): resume the training "
                  "it started from instead")
@@ -445,6 +464,38 @@ def _noisy_input(cfg: TrainApp, batch, demos, brain: Brain):
     return with_input_noise(batch, demos, brain.maps, cfg.loop.input_noise,
                             cfg.loop.input_variants, cfg.model.seed,
                             tuple(cfg.loop.input_noise_on))
+
+
+def _correct(cfg: TrainApp, brain: Brain, batch, demos, device, run_dir: Path, history: dict,
+             log, writer) -> dict:
+    """`cfg.corrective.rounds` rounds of corrective training (`mtrnn.corrective`): each acts
+    out every taught self-mode sequence and trains `corrective.epochs` at `optim.continue_lr`
+    with the runs' readings as input; the checkpoint is the corrected model. Returns
+    summary.json's `corrective`."""
+    cc, ev = cfg.corrective, cfg.eval
+    optim = replace(cfg.optim, lr=cfg.optim.continue_lr)
+    loop = replace(cfg.loop, epochs=cc.epochs, stop_at_target=False)
+    t0 = time.perf_counter()
+    rounds = []
+    for r in range(cc.rounds):
+        runs = act_taught(brain, demos, cc, r, ev.noise, tuple(ev.feedback), ev.lead, ev.decode)
+        got = tally(demos, runs)
+        h = train_loop(brain, corrective_batch(batch, demos, brain, runs, cc.trials, cc.clean),
+                       optim, loop, backend=cfg.backend, device=device)
+        rounds.append({"round": r, "succeeded": {a: n[0] for a, n in got.items()},
+                       "runs": {a: n[1] for a, n in got.items()}, "mse": h["mse"][-1],
+                       "wall_s": h["wall_s"]})
+        for a, (ok, n) in got.items():
+            writer.add_scalar(f"corrective/{a}_success", ok / n, r + 1)
+        log(f"corrective round {r + 1}/{cc.rounds}: own runs "
+            + ", ".join(f"{a} {ok}/{n}" for a, (ok, n) in got.items())
+            + f"; trained {cc.epochs} epochs on their readings (MSE {h['mse'][-1]:.6f})")
+    out = {"rounds": rounds, "wall_s": time.perf_counter() - t0}
+    brain.save(run_dir / "checkpoint", None, {"epoch": len(history["loss"]) - 1,
+                                              "history": history, "config": asdict(cfg),
+                                              "corrective": {"rounds": cc.rounds}})
+    log(f"corrective training: {cc.rounds} rounds in {out['wall_s']:.1f} s")
+    return out
 
 
 def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history: dict, log,

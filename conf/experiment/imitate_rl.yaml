@@ -14,6 +14,9 @@ data:
   extra: [demos_setdown]    # data/demos_setdown, beside data.root
 loop:
   epochs: 750
+# the first training's corrective rounds are not run again (mtrnn/corrective.py)
+corrective:
+  rounds: 0
 # then the robot practises RL: it acts it out at placements halfway between the evaluation's,
 # keeps the runs that worked as its own sequences and trains on them, 4 rounds (not in the
 # paper; mtrnn/practice.py, docs/mtrnn.md *Practice*). Where none has worked yet it replays
