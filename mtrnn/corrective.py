@@ -51,11 +51,13 @@ class CorrectiveConfig:
         p = []
         if not 0 <= self.rounds <= 100:
             p.append(f"{key}.rounds must be in 0..100, got {self.rounds}")
-        for name in ("trials", "epochs"):
-            if getattr(self, name) < 1:
-                p.append(f"{key}.{name} must be >= 1, got {getattr(self, name)}")
-        if self.clean < 0:
-            p.append(f"{key}.clean must be >= 0, got {self.clean}")
+        if self.epochs < 1:
+            p.append(f"{key}.epochs must be >= 1, got {self.epochs}")
+        # each variant is a copy of the batch's codes (~6 MB for the shipped set)
+        if not 1 <= self.trials <= 64:
+            p.append(f"{key}.trials must be in 1..64, got {self.trials}")
+        if not 0 <= self.clean <= 64:
+            p.append(f"{key}.clean must be in 0..64, got {self.clean}")
         if self.seed < 1:
             p.append(f"{key}.seed must be >= 1 (seed 0 is the evaluation's noise), got "
                      f"{self.seed}")

@@ -84,8 +84,8 @@ def test_a_first_training_with_corrective_rounds_reports_them(tmp_path):
 def test_corrective_settings_are_checked():
     bad = CorrectiveConfig(rounds=-1, trials=0, clean=-1, epochs=0, seed=0)
     problems = bad.validate()
-    for needle in ("corrective.rounds must be in 0..100", "corrective.trials must be >= 1",
-                   "corrective.clean must be >= 0", "corrective.epochs must be >= 1",
+    for needle in ("corrective.rounds must be in 0..100", "corrective.trials must be in 1..64",
+                   "corrective.clean must be in 0..64", "corrective.epochs must be >= 1",
                    "corrective.seed must be >= 1 (seed 0 is the evaluation's"):
         assert any(needle in p for p in problems), (needle, problems)
     cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")), init_from=str(REGRESSION),
