@@ -20,11 +20,6 @@ ROOT = Path(__file__).resolve().parent.parent
 REGRESSION = ROOT / "tests" / "data" / "regression"
 
 
-@pytest.fixture(scope="module")
-def brain():
-    return Brain.load(REGRESSION / "checkpoint")[0]
-
-
 def test_the_runs_readings_become_the_input_and_the_teachers_codes_stay_the_targets(brain):
     demos = [d for d in load_folders([ROOT / "data/demos"], actions=("UL",),
                                      modes=("self", "other"))

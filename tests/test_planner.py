@@ -9,16 +9,10 @@ import numpy as np
 import pytest
 import torch
 
-from mtrnn.brain import Brain
 from mtrnn.planner import PlannerConfig, goal_of, search
 from robots.goal import GoalConfig, goal_observation
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture(scope="module")
-def brain():
-    return Brain.from_run(ROOT / "tests/data/regression")
 
 
 @pytest.mark.parametrize("softmin", [0.0, 0.02])

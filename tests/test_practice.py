@@ -25,11 +25,6 @@ ROOT = Path(__file__).resolve().parent.parent
 REGRESSION = ROOT / "tests" / "data" / "regression"
 
 
-@pytest.fixture(scope="module")
-def brain():
-    return Brain.load(REGRESSION / "checkpoint")[0]
-
-
 def test_a_run_records_its_readings_without_the_sensor_noise(brain):
     """What practice keeps of a run is the joint readings without the sensor noise (as the
     teacher's recordings are); the network acted on the noisy ones."""

@@ -16,7 +16,6 @@ import pytest
 import torch
 
 from apps.train import DataConfig, EvalConfig, TrainApp, run
-from mtrnn.brain import Brain
 from mtrnn.trainer import LoopConfig
 from robots.demos import load_demos
 
@@ -24,11 +23,6 @@ ROOT = Path(__file__).resolve().parent.parent
 CKPT = ROOT / "tests" / "data" / "regression" / "checkpoint"
 MAX_STEP_ERR = 0.10    # worst joint, worst step (shipped model: 0.049)
 MEAN_ERR = 0.012       # mean over joints and steps (shipped model: 0.008)
-
-
-@pytest.fixture(scope="module")
-def brain():
-    return Brain.load(CKPT)[0]
 
 
 @pytest.fixture(scope="module")
