@@ -86,3 +86,27 @@ def test_corrective_settings_are_checked():
     cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")), init_from=str(REGRESSION),
                    corrective=CorrectiveConfig(rounds=1))
     assert any("corrective.rounds > 0 and init_from" in p for p in validate(cfg))
+
+
+def test_the_pipelines_imitation_stage_does_not_correct_again(tmp_path):
+    """`experiment=pipeline corrective.rounds=2` corrects the first training only: the
+    imitation stage it hands on has no rounds, so its init_from is not refused."""
+    from apps.pipeline import PipelineConfig, continue_pipeline
+
+    cfg = TrainApp(data=DataConfig(root=str(ROOT / "data/demos")),
+                   corrective=CorrectiveConfig(rounds=2),
+                   pipeline=PipelineConfig(enabled=True, goal=""))
+    assert not [p for p in validate(cfg) if "corrective" in p]
+    stages = []
+
+    def stage(icfg, run_dir, log):
+        stages.append(icfg)
+        return {"mse": 0.0, "wall_s": 0.0, "is_map": {"share": {}}}
+
+    first = {"mse": 0.0, "wall_s": 0.0, "is_map": {"share": {}}}
+    (tmp_path / "checkpoint.json").write_text("{}")     # init_from's check: a checkpoint there
+    continue_pipeline(cfg, tmp_path, first, stage, log=lambda *_: None)
+    (icfg,) = stages
+    assert icfg.init_from == str(tmp_path) and icfg.corrective.rounds == 0
+    assert icfg.corrective.trials == cfg.corrective.trials
+    assert not [p for p in validate(icfg) if "corrective" in p]
