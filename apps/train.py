@@ -377,10 +377,17 @@ def run(cfg: TrainApp, run_dir: Path, outputs: Path | None = None, log=print) ->
             distributed.close()
     if not writes:          # rank 0 evaluates and writes
         return {"rank": ranks.rank, "epochs": len(history["loss"]), "loss": history["loss"][-1]}
-    corrective = _correct(cfg, brain, batch, demos, device, run_dir, history, log, writer) \
+    corrective = _correct(cfg, brain, batch, demos, device, log, writer) \
         if cfg.corrective.rounds else None
-    practice = _practise(cfg, brain, demos, device, run_dir, history, log, writer) \
+    practice = _practise(cfg, brain, demos, device, run_dir, log, writer) \
         if cfg.practice.rounds else None
+    # a model changed after its epochs is saved once, saying by what (resume refuses it)
+    after = {**({"corrective": {"rounds": cfg.corrective.rounds}} if corrective else {}),
+             **({"practice": {"rounds": cfg.practice.rounds, "kept": practice["kept"]}}
+                if practice else {})}
+    if after:
+        brain.save(ckpt, None, {"epoch": len(history["loss"]) - 1, "history": history,
+                                "config": asdict(cfg), **after})
     mse, by_mod = final_mse(brain, batch)
     log(f"trained {len(history['loss'])} epochs in {history['wall_s']:.1f} s "
         f"({resolve(cfg.backend, cfg.device)} backend on {cfg.device}): MSE {mse:.6f} "
@@ -466,12 +473,11 @@ def _noisy_input(cfg: TrainApp, batch, demos, brain: Brain):
                             tuple(cfg.loop.input_noise_on))
 
 
-def _correct(cfg: TrainApp, brain: Brain, batch, demos, device, run_dir: Path, history: dict,
-             log, writer) -> dict:
+def _correct(cfg: TrainApp, brain: Brain, batch, demos, device, log, writer) -> dict:
     """`cfg.corrective.rounds` rounds of corrective training (`mtrnn.corrective`): each acts
     out every taught self-mode sequence and trains `corrective.epochs` at `optim.continue_lr`
-    with the runs' readings as input; the checkpoint is the corrected model. Returns
-    summary.json's `corrective`."""
+    with the runs' readings as input (`run` saves the corrected model). Returns summary.json's
+    `corrective`."""
     cc, ev = cfg.corrective, cfg.eval
     optim = replace(cfg.optim, lr=cfg.optim.continue_lr)
     loop = replace(cfg.loop, epochs=cc.epochs, stop_at_target=False)
@@ -491,19 +497,15 @@ def _correct(cfg: TrainApp, brain: Brain, batch, demos, device, run_dir: Path, h
             + ", ".join(f"{a} {ok}/{n}" for a, (ok, n) in got.items())
             + f"; trained {cc.epochs} epochs on their readings (MSE {h['mse'][-1]:.6f})")
     out = {"rounds": rounds, "wall_s": time.perf_counter() - t0}
-    brain.save(run_dir / "checkpoint", None, {"epoch": len(history["loss"]) - 1,
-                                              "history": history, "config": asdict(cfg),
-                                              "corrective": {"rounds": cc.rounds}})
     log(f"corrective training: {cc.rounds} rounds in {out['wall_s']:.1f} s")
     return out
 
 
-def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history: dict, log,
-              writer) -> dict:
+def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, log, writer) -> dict:
     """`cfg.practice.rounds` rounds of practice of `data.observe_only` (`mtrnn.practice`), each
     followed by `practice.epochs` of training on `demos` plus the kept runs, the IS table
-    frozen; the kept runs are written to <run>/practice/ and the checkpoint is the practised
-    model. Returns summary.json's `practice`."""
+    frozen; the kept runs are written to <run>/practice/ (`run` saves the practised model).
+    Returns summary.json's `practice`."""
     pc, ev = cfg.practice, cfg.eval
     optim = replace(cfg.optim, is_lr_scale=0.0)
     t0 = time.perf_counter()
@@ -526,10 +528,6 @@ def _practise(cfg: TrainApp, brain: Brain, demos, device, run_dir: Path, history
         write_bytes(folder / d.file, npz_bytes(d.arrays))
     out = {"rounds": rounds, "kept": [d.file for d in kept], "folder": "practice",
            "wall_s": time.perf_counter() - t0}
-    brain.save(run_dir / "checkpoint", None, {"epoch": len(history["loss"]) - 1,
-                                              "history": history, "config": asdict(cfg),
-                                              "practice": {"rounds": pc.rounds,
-                                                           "kept": out["kept"]}})
     log(f"practised {len(rounds)} rounds in {out['wall_s']:.1f} s; {len(kept)} runs kept "
         f"in {folder}")
     return out
